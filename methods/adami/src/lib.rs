@@ -12,6 +12,9 @@
 //! p_w = p̄(x_foot)                                            (Dirichlet foot)
 //! ```
 //!
+//! The dummy sites, their feet and the data there come from `bcbench-wall-sites` (the lattice
+//! wall region shared with `mdbc` and `ghost`).
+//!
 //! Every dummy is a ghost: an affine function of fluid unknowns, no unknown of its own. It is
 //! configured by [`AdamiParams`] and registered as `"adami"`. See the crate README for the
 //! mapping onto the paper and the measured orders.
@@ -22,4 +25,3 @@ pub use treatment::Adami;
 
 mod params;
 mod treatment;
-mod wall;

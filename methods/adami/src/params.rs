@@ -1,6 +1,8 @@
 //! Tuning parameters of the dummy-particle wall.
 
-use bcbench_core::Error;
+use std::ops::Bound::{Excluded, Included};
+
+use bcbench_core::{Error, check_param};
 
 /// Parameters of [`crate::Adami`], as written in a manifest (every field optional).
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
@@ -25,12 +27,11 @@ impl Default for AdamiParams {
 impl AdamiParams {
     /// Checks the ranges.
     pub fn validate(&self) -> Result<(), Error> {
-        if !(self.support > 1.0 && self.support <= 3.0) {
-            return Err(Error::Parameter {
-                name: "support".into(),
-                message: format!("must lie in (1, 3] (units of r_e), got {}", self.support),
-            });
-        }
-        Ok(())
+        check_param(
+            "support",
+            self.support,
+            (Excluded(1.0), Included(3.0)),
+            " (units of r_e)",
+        )
     }
 }

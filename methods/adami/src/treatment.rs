@@ -2,11 +2,12 @@
 
 use bcbench_core::{
     Affine, BoundaryProbe, BoundaryTreatment, Capabilities, CellList, Discretisation, Error, Ghost,
-    NodeRef, Particles, Plugin, PluginInfo, Setup, Vec2,
+    NodeRef, Particles, Plugin, Setup, Vec2,
 };
 
 use crate::AdamiParams;
-use crate::wall::{Datum, boundary_datum, dummy_sites, foot, wendland};
+use bcbench_wall_sites::fit::wendland;
+use bcbench_wall_sites::{Datum, boundary_datum, dummy_sites, site_datum};
 
 /// The dummy-particle wall of Adami, Hu & Adams (2012). See the crate documentation.
 #[derive(Debug, Clone, Default)]
@@ -14,19 +15,11 @@ pub struct Adami {
     params: AdamiParams,
 }
 
-impl Plugin for Adami {
-    const INFO: PluginInfo = PluginInfo {
-        name: "adami",
-        summary: "dummy particles: kernel average of fluid pressures extrapolated with the Neumann datum",
-        reference: "Adami, Hu & Adams, J. Comput. Phys. 231 (2012) 7057-7075, doi:10.1016/j.jcp.2012.05.005",
-    };
-    type Params = AdamiParams;
-
-    fn from_params(params: AdamiParams) -> Result<Self, Error> {
-        params.validate()?;
-        Ok(Self { params })
-    }
-}
+bcbench_core::validated_plugin!(Adami(AdamiParams) {
+    name: "adami",
+    summary: "dummy particles: kernel average of fluid pressures extrapolated with the Neumann datum",
+    reference: "Adami, Hu & Adams, J. Comput. Phys. 231 (2012) 7057-7075, doi:10.1016/j.jcp.2012.05.005",
+});
 
 /// The kernel average of the fluid pressures around `x`, each extrapolated to `x` with
 /// `gradient` (Eq. 27 with `∇p` for the momentum term), as an affine function of the fluid
@@ -44,7 +37,7 @@ pub(crate) fn extrapolated_average(
     let mut value = Affine::default();
     for &f in near.iter() {
         let xf = particles.positions[f];
-        let w = wendland((x - xf).norm(), radius);
+        let w = wendland((x - xf).norm() / radius);
         if w > 0.0 {
             sum += w;
             value.terms.push((NodeRef::Fluid(f), w));
@@ -65,10 +58,7 @@ impl BoundaryTreatment for Adami {
     fn capabilities(&self) -> Capabilities {
         // Concave corners are untested: the mirror rules and the dummy averages near a notch
         // have not been measured, so they are not declared.
-        Capabilities {
-            concave_corners: false,
-            ..Capabilities::default()
-        }
+        Capabilities::CONVEX
     }
 
     fn discretise(&self, setup: &Setup<'_>) -> Result<Discretisation, Error> {
@@ -82,7 +72,7 @@ impl BoundaryTreatment for Adami {
         let (mut vertex_feet, mut dirichlet) = (0usize, 0usize);
 
         for x in dummy_sites(problem, particles, setup.ctx.re) {
-            let foot = foot(problem, x, dr);
+            let foot = site_datum(problem, x, dr);
             vertex_feet += usize::from(foot.vertex);
             let value = match foot.datum {
                 Datum::Dirichlet { value } => {

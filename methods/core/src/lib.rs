@@ -27,7 +27,7 @@ pub use linsolve::{LinearSystem, SolveReport};
 pub use metrics::{ErrorNorms, convergence_orders, global_order, relative_errors};
 pub use neighbours::CellList;
 pub use particles::{LatticeSpec, MAX_LATTICE_SITES, Particles};
-pub use plugin::{BoundaryPlugin, Capabilities, InteriorPlugin, Plugin, PluginInfo};
+pub use plugin::{BoundaryPlugin, Capabilities, InteriorPlugin, Plugin, PluginInfo, check_param};
 pub use problem::{BoundaryCondition, ConditionKind, Problem};
 pub use rng::SplitMix64;
 pub use scheme::{InteriorScheme, SchemeContext, Stencil};

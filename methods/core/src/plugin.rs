@@ -1,5 +1,7 @@
 //! How a plugin describes itself to the harness's registry.
 
+use std::ops::{Bound, RangeBounds};
+
 use crate::{BoundaryTreatment, ConditionKind, Error, InteriorScheme, Piece, Problem};
 
 /// What the registry prints about a plugin.
@@ -30,18 +32,29 @@ pub struct Capabilities {
 }
 
 impl Default for Capabilities {
+    /// [`Capabilities::ALL`].
     fn default() -> Self {
-        Self {
-            neumann: true,
-            dirichlet: true,
-            curved: true,
-            concave_corners: true,
-            irregular_particles: true,
-        }
+        Self::ALL
     }
 }
 
 impl Capabilities {
+    /// Every capability.
+    pub const ALL: Self = Self {
+        neumann: true,
+        dirichlet: true,
+        curved: true,
+        concave_corners: true,
+        irregular_particles: true,
+    };
+
+    /// Every capability but concave corners: what a treatment declares whose mirror rules
+    /// near a notch have not been measured.
+    pub const CONVEX: Self = Self {
+        concave_corners: false,
+        ..Self::ALL
+    };
+
     /// What `problem`, laid with particles perturbed by `noise · dr`, needs that these
     /// capabilities do not declare, as phrases for a message (`"curved pieces"`, …); empty
     /// when the case is supported.
@@ -76,6 +89,88 @@ impl Capabilities {
         }
         missing
     }
+}
+
+/// Checks that the parameter `name` lies in `range` (of which `units` names the units, e.g.
+/// `" (units of r_e)"`, or is empty): an [`Error::Parameter`] saying
+/// `must lie in (0.5, 3] (units of r_e), got 4` otherwise. NaN lies in no range.
+pub fn check_param(
+    name: &str,
+    value: f64,
+    range: impl RangeBounds<f64>,
+    units: &str,
+) -> Result<(), Error> {
+    if range.contains(&value) {
+        return Ok(());
+    }
+    let lo = match range.start_bound() {
+        Bound::Included(a) => format!("[{a}"),
+        Bound::Excluded(a) => format!("({a}"),
+        Bound::Unbounded => "(-inf".to_string(),
+    };
+    let hi = match range.end_bound() {
+        Bound::Included(b) => format!("{b}]"),
+        Bound::Excluded(b) => format!("{b})"),
+        Bound::Unbounded => "inf)".to_string(),
+    };
+    Err(Error::Parameter {
+        name: name.into(),
+        message: format!("must lie in {lo}, {hi}{units}, got {value}"),
+    })
+}
+
+/// Implements [`Plugin`] for a struct `{ params: P }` whose parameters check themselves
+/// (`P::validate(&self) -> Result<(), Error>`): `from_params` validates, then keeps them.
+///
+/// ```
+/// # use bcbench_core::{BoundaryTreatment, Discretisation, Error, Setup};
+/// #[derive(Debug, Default, serde::Serialize, serde::Deserialize)]
+/// pub struct WallParams {
+///     pub depth: f64,
+/// }
+/// impl WallParams {
+///     fn validate(&self) -> Result<(), Error> {
+///         bcbench_core::check_param("depth", self.depth, 0.0..=1.0, "")
+///     }
+/// }
+/// pub struct Wall {
+///     params: WallParams,
+/// }
+/// bcbench_core::validated_plugin!(Wall(WallParams) {
+///     name: "wall",
+///     summary: "a wall",
+///     reference: "none",
+/// });
+/// # impl BoundaryTreatment for Wall {
+/// #     fn discretise(&self, _: &Setup<'_>) -> Result<Discretisation, Error> {
+/// #         Ok(Discretisation::default())
+/// #     }
+/// # }
+/// use bcbench_core::Plugin;
+/// assert_eq!(Wall::INFO.name, "wall");
+/// assert!(Wall::from_params(WallParams { depth: 2.0 }).is_err());
+/// ```
+#[macro_export]
+macro_rules! validated_plugin {
+    ($ty:ident($params:ty) {
+        name: $name:expr,
+        summary: $summary:expr,
+        reference: $reference:expr $(,)?
+    }) => {
+        impl $crate::Plugin for $ty {
+            const INFO: $crate::PluginInfo = $crate::PluginInfo {
+                name: $name,
+                summary: $summary,
+                reference: $reference,
+            };
+            type Params = $params;
+
+            fn from_params(params: $params) -> ::std::result::Result<Self, $crate::Error> {
+                params.validate()?;
+                Ok(Self { params })
+            }
+        }
+    };
 }
 
 /// A plugin the registry can build from manifest parameters: a [`BoundaryTreatment`] (then

@@ -16,7 +16,9 @@
 //! - [`Case`]: one case in one call, solved by [`crate::pipeline::run`] exactly as the
 //!   harness solves it, and [`Series`], a refinement study of one case;
 //! - [`assert_order!`](crate::assert_order): a two-sided band on the global order of
-//!   convergence ([`crate::global_order`]).
+//!   convergence ([`crate::global_order`]);
+//! - [`WallStudy`]: a wall treatment against several interior schemes on the paper's grids,
+//!   with order bands per shape, and [`check_params`] for a plugin's parameter checks.
 
 use std::f64::consts::{FRAC_PI_2, PI, TAU};
 use std::ops::RangeInclusive;
@@ -24,8 +26,8 @@ use std::sync::Arc;
 
 use crate::{
     BoundaryPlugin, ConditionKind, Discretisation, Domain, Error, ErrorNorms, ExactSolution,
-    InteriorScheme, LatticeSpec, Particles, Problem, SchemeContext, Setup, SplitMix64, Vec2,
-    global_order, pipeline, shapes,
+    Expression, InteriorPlugin, InteriorScheme, LatticeSpec, Particles, Plugin, Problem,
+    SchemeContext, Setup, SplitMix64, TaylorGreen, Vec2, global_order, pipeline, shapes,
 };
 
 /// The paper's support radius in units of `dr` (Sun et al. 2023, Section 3): `r_e = 2.1 dr`.
@@ -496,6 +498,207 @@ impl Series {
             self.order(Outcome::boundary_l2)
         );
     }
+}
+
+/// The paper's three grids: 21, 41 and 81 nodes across (Section 3).
+pub const PAPER_GRIDS: [usize; 3] = [21, 41, 81];
+
+/// `exp(x/3) sin(y/2) + x²/7`: smooth, with non-zero normal derivative on every wall of the
+/// paper's shapes.
+pub fn exp_sin() -> Arc<dyn ExactSolution> {
+    Arc::new(Expression::parse("exp(x/3)*sin(y/2) + x^2/7").expect("a valid expression"))
+}
+
+/// The Taylor–Green field of [`TaylorGreen::default`].
+pub fn taylor_green() -> Arc<dyn ExactSolution> {
+    Arc::new(TaylorGreen::default())
+}
+
+/// The plugin `P` with its default parameters.
+///
+/// # Panics
+/// If the defaults are refused.
+pub fn with_defaults<P: Plugin>() -> P {
+    P::from_params(P::Params::default())
+        .unwrap_or_else(|e| panic!("{}: default parameters refused: {e}", P::INFO.name))
+}
+
+/// A plugin's parameter checks: `{}` parses to the defaults, the key `unknown` is refused, and
+/// each of `bad` is an [`Error::Parameter`] from `from_params`.
+///
+/// # Panics
+/// If any of these fails.
+#[track_caller]
+pub fn check_params<P: Plugin>(unknown: &str, bad: impl IntoIterator<Item = P::Params>)
+where
+    P::Params: PartialEq,
+{
+    let parsed: P::Params = serde_json::from_str("{}").expect("{} parses to the defaults");
+    assert_eq!(parsed, P::Params::default());
+    let json = format!("{{\"{unknown}\": 1.0}}");
+    assert!(
+        serde_json::from_str::<P::Params>(&json).is_err(),
+        "{json} was accepted"
+    );
+    for p in bad {
+        let shown = format!("{p:?}");
+        match P::from_params(p) {
+            Err(Error::Parameter { .. }) => {}
+            Err(e) => panic!("{shown}: {e}, not a parameter error"),
+            Ok(_) => panic!("{shown} was accepted"),
+        }
+    }
+}
+
+/// A wall treatment against several interior schemes, on the paper's grids by default: the
+/// end-to-end study of a boundary plugin.
+pub struct WallStudy<B> {
+    /// The treatment.
+    pub treatment: B,
+    /// The interior schemes, by name.
+    pub interiors: Vec<(&'static str, Box<dyn InteriorScheme>)>,
+    /// The grids, in nodes across. Default [`PAPER_GRIDS`].
+    pub grids: Vec<usize>,
+}
+
+impl<B: BoundaryPlugin> WallStudy<B> {
+    /// `treatment` against `interiors` on [`PAPER_GRIDS`].
+    pub fn new(treatment: B, interiors: Vec<(&'static str, Box<dyn InteriorScheme>)>) -> Self {
+        Self {
+            treatment,
+            interiors,
+            grids: PAPER_GRIDS.to_vec(),
+        }
+    }
+
+    /// The treatment with its default parameters, with no interior scheme yet.
+    pub fn defaults() -> Self {
+        Self::new(with_defaults(), Vec::new())
+    }
+
+    /// With the interior scheme `I` at its default parameters, under its registered name.
+    pub fn interior<I: InteriorPlugin>(mut self) -> Self {
+        self.interiors
+            .push((I::INFO.name, Box::new(with_defaults::<I>())));
+        self
+    }
+
+    /// One [`Series`] per interior scheme of `case`, labelled `treatment/interior what`.
+    pub fn series(&self, what: &str, case: &Case) -> Vec<Series> {
+        self.interiors
+            .iter()
+            .map(|(name, scheme)| {
+                Series::run(
+                    format!("{}/{name} {what}", B::INFO.name),
+                    case,
+                    &self.grids,
+                    &self.treatment,
+                    scheme.as_ref(),
+                )
+            })
+            .collect()
+    }
+
+    /// Asserts, on every shape and with every interior scheme, that the fluid L2 error of
+    /// `solution` under `bc` on every wall converges at a global order inside `band`.
+    ///
+    /// # Panics
+    /// If a case fails or an order lies outside the band, naming the shape and the scheme.
+    #[track_caller]
+    pub fn assert_l2_order<'s>(
+        &self,
+        shapes: impl IntoIterator<Item = (&'s str, Domain)>,
+        (what, solution): (&str, Arc<dyn ExactSolution>),
+        bc: ConditionKind,
+        band: RangeInclusive<f64>,
+    ) {
+        for (shape, domain) in shapes {
+            let case = Case::new(domain, solution.clone(), &[bc]);
+            for s in self.series(&format!("{shape} {what} {bc:?}"), &case) {
+                check_order(&s.dr(), &s.l2(), band.clone(), &s.label);
+            }
+        }
+    }
+
+    /// Taylor–Green with its (zero on the box and the triangle, non-zero on the arc) Neumann
+    /// data on the paper's three shapes, for a treatment whose wall values are off by O(dr²)
+    /// (the second-order remainder of a linear extrapolation): the interior stencils weigh
+    /// that by 1/dr², an O(1) defect of the PPE in a layer of O(dr) width next to the wall, so
+    /// the discrete flux is off by O(dr) and so is the solution. The band is first order: 0.8
+    /// allows for pre-asymptotic grids, and anything above 1.3 would mean the boundary defect
+    /// vanished, which it does not for this field (∂²p/∂n² ≠ 0 on the walls).
+    #[track_caller]
+    pub fn assert_taylor_green_neumann_first_order(&self) {
+        self.assert_l2_order(
+            paper_shapes(),
+            ("Taylor–Green", taylor_green()),
+            ConditionKind::Neumann,
+            0.8..=1.3,
+        );
+    }
+
+    /// Non-zero Neumann data ([`exp_sin`]) on every wall of the box and the triangle: the
+    /// first-order argument of
+    /// [`assert_taylor_green_neumann_first_order`](Self::assert_taylor_green_neumann_first_order),
+    /// in the band `0.8..=1.4`.
+    #[track_caller]
+    pub fn assert_exp_sin_neumann_first_order(&self) {
+        self.assert_l2_order(
+            [("box", paper_box()), ("triangle", paper_triangle())],
+            ("exp-sin", exp_sin()),
+            ConditionKind::Neumann,
+            0.8..=1.4,
+        );
+    }
+
+    /// [`check_params`] of the treatment's plugin.
+    #[track_caller]
+    pub fn check_params(&self, unknown: &str, bad: impl IntoIterator<Item = B::Params>)
+    where
+        B::Params: PartialEq,
+    {
+        check_params::<B>(unknown, bad);
+    }
+
+    /// `case` solved with every interior scheme, by scheme name.
+    ///
+    /// # Panics
+    /// If a case fails, naming the scheme.
+    pub fn run_each(&self, case: &Case) -> Vec<(&'static str, Outcome)> {
+        self.interiors
+            .iter()
+            .map(|(name, scheme)| {
+                let out = case
+                    .run(&self.treatment, scheme.as_ref())
+                    .unwrap_or_else(|e| panic!("{}/{name}: {e}", B::INFO.name));
+                (*name, out)
+            })
+            .collect()
+    }
+}
+
+/// Defines the two Neumann convergence tests of a wall treatment whose wall values are off by
+/// O(dr²), on the [`WallStudy`] that `$study` builds:
+/// `taylor_green_neumann_converges_at_first_order_on_the_paper_shapes`
+/// ([`WallStudy::assert_taylor_green_neumann_first_order`]) and
+/// `non_zero_neumann_data_converge_at_first_order`
+/// ([`WallStudy::assert_exp_sin_neumann_first_order`]). Invoke it at the top level of an
+/// integration test file.
+#[macro_export]
+macro_rules! neumann_order_tests {
+    ($study:expr) => {
+        /// Taylor–Green Neumann data on the paper's three shapes converge at first order.
+        #[test]
+        fn taylor_green_neumann_converges_at_first_order_on_the_paper_shapes() {
+            $study.assert_taylor_green_neumann_first_order();
+        }
+
+        /// Non-zero Neumann data on the box and the triangle converge at first order.
+        #[test]
+        fn non_zero_neumann_data_converge_at_first_order() {
+            $study.assert_exp_sin_neumann_first_order();
+        }
+    };
 }
 
 /// Asserts that the global order of `err` against `dr` lies in `band`, and returns it. Use it

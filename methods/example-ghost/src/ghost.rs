@@ -16,9 +16,11 @@
 //! [`Error::Unsupported`]. At a concave corner the mirror position may fall in the fluid, so
 //! concave corners are not declared either.
 
+use std::ops::Bound::{Excluded, Included};
+
 use bcbench_core::{
     Affine, BoundaryProbe, BoundaryTreatment, Capabilities, Discretisation, Error, Ghost, NodeRef,
-    Plugin, PluginInfo, Setup,
+    Plugin, Setup, check_param,
 };
 
 /// Parameters, as written in a manifest (every field optional).
@@ -42,25 +44,25 @@ pub struct ZeroGradientGhost {
     params: ZeroGradientParams,
 }
 
-impl Plugin for ZeroGradientGhost {
-    const INFO: PluginInfo = PluginInfo {
-        name: "example-ghost",
-        summary: "example: one layer of mirror ghosts copying the particle's pressure (dp/dn = 0)",
-        reference: "bcbench plugin walkthrough; the mirror idea is Xie, Koshizuka & Oka 2004",
-    };
-    type Params = ZeroGradientParams;
-
-    fn from_params(params: ZeroGradientParams) -> Result<Self, Error> {
-        // Validate here, once: `discretise` may then trust its parameters.
-        if !(params.width > 0.0 && params.width <= 3.0) {
-            return Err(Error::Parameter {
-                name: "width".into(),
-                message: format!("must lie in (0, 3] (units of dr), got {}", params.width),
-            });
-        }
-        Ok(Self { params })
+impl ZeroGradientParams {
+    /// Checks the ranges: `width` must lie in (0, 3]. The registry calls it once, through
+    /// `from_params`, so `discretise` may then trust its parameters.
+    pub fn validate(&self) -> Result<(), Error> {
+        check_param(
+            "width",
+            self.width,
+            (Excluded(0.0), Included(3.0)),
+            " (units of dr)",
+        )
     }
 }
+
+// `Plugin` for a struct holding its validated parameters: `from_params` calls `validate`.
+bcbench_core::validated_plugin!(ZeroGradientGhost(ZeroGradientParams) {
+    name: "example-ghost",
+    summary: "example: one layer of mirror ghosts copying the particle's pressure (dp/dn = 0)",
+    reference: "bcbench plugin walkthrough; the mirror idea is Xie, Koshizuka & Oka 2004",
+});
 
 impl BoundaryTreatment for ZeroGradientGhost {
     fn capabilities(&self) -> Capabilities {

@@ -1,6 +1,8 @@
 //! Tuning parameters of the fixed ghost particles.
 
-use bcbench_core::Error;
+use std::ops::Bound::{Excluded, Included};
+
+use bcbench_core::{Error, check_param};
 
 /// Parameters of [`crate::FixedGhost`], as written in a manifest (every field optional).
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
@@ -37,24 +39,14 @@ impl Default for FixedGhostParams {
 impl FixedGhostParams {
     /// Checks the ranges.
     pub fn validate(&self) -> Result<(), Error> {
-        if !(self.support > 0.5 && self.support <= 3.0) {
-            return Err(Error::Parameter {
-                name: "support".into(),
-                message: format!("must lie in (0.5, 3] (units of r_e), got {}", self.support),
-            });
-        }
-        if !(0.0..1.0).contains(&self.min_rcond) {
-            return Err(Error::Parameter {
-                name: "min_rcond".into(),
-                message: format!("must lie in [0, 1), got {}", self.min_rcond),
-            });
-        }
-        if !(0.0..=1.0).contains(&self.plane) {
-            return Err(Error::Parameter {
-                name: "plane".into(),
-                message: format!("must lie in [0, 1] (units of dr), got {}", self.plane),
-            });
-        }
+        check_param(
+            "support",
+            self.support,
+            (Excluded(0.5), Included(3.0)),
+            " (units of r_e)",
+        )?;
+        check_param("min_rcond", self.min_rcond, 0.0..1.0, "")?;
+        check_param("plane", self.plane, 0.0..=1.0, " (units of dr)")?;
         Ok(())
     }
 }

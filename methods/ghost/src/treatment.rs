@@ -2,11 +2,11 @@
 
 use bcbench_core::{
     Affine, BoundaryProbe, BoundaryTreatment, Capabilities, CellList, Discretisation, Error, Ghost,
-    NodeRef, Plugin, PluginInfo, Setup, Vec2,
+    Plugin, Setup, Vec2,
 };
 
 use crate::FixedGhostParams;
-use crate::interpolation::{Weights, weights};
+use crate::interpolation::weights;
 use bcbench_wall_sites::{Datum, boundary_datum, dummy_sites, foot};
 
 /// The fixed ghost particles of Marrone et al. (2011). See the crate documentation.
@@ -15,40 +15,17 @@ pub struct FixedGhost {
     params: FixedGhostParams,
 }
 
-impl Plugin for FixedGhost {
-    const INFO: PluginInfo = PluginInfo {
-        name: "ghost",
-        summary: "fixed ghost particles valued by MLS interpolation at their mirror points, plus the Neumann datum",
-        reference: "Marrone, Antuono, Colagrossi, Colicchio, Le Touze & Graziani, Comput. Methods Appl. Mech. Engrg. 200 (2011) 1526-1542, doi:10.1016/j.cma.2010.12.016",
-    };
-    type Params = FixedGhostParams;
-
-    fn from_params(params: FixedGhostParams) -> Result<Self, Error> {
-        params.validate()?;
-        Ok(Self { params })
-    }
-}
-
-/// `scale · Σ c_f p_f + constant` as an affine expression.
-fn affine(w: &Weights, scale: f64, constant: f64) -> Affine {
-    Affine {
-        terms: w
-            .terms
-            .iter()
-            .map(|&(f, c)| (NodeRef::Fluid(f), scale * c))
-            .collect(),
-        constant,
-    }
-}
+bcbench_core::validated_plugin!(FixedGhost(FixedGhostParams) {
+    name: "ghost",
+    summary: "fixed ghost particles valued by MLS interpolation at their mirror points, plus the Neumann datum",
+    reference: "Marrone, Antuono, Colagrossi, Colicchio, Le Touze & Graziani, Comput. Methods Appl. Mech. Engrg. 200 (2011) 1526-1542, doi:10.1016/j.cma.2010.12.016",
+});
 
 impl BoundaryTreatment for FixedGhost {
     fn capabilities(&self) -> Capabilities {
         // Concave corners are untested: the mirror rules and the dummy averages near a notch
         // have not been measured, so they are not declared.
-        Capabilities {
-            concave_corners: false,
-            ..Capabilities::default()
-        }
+        Capabilities::CONVEX
     }
 
     fn discretise(&self, setup: &Setup<'_>) -> Result<Discretisation, Error> {
@@ -83,9 +60,9 @@ impl BoundaryTreatment for FixedGhost {
             shepard += usize::from(w.shepard);
             let value = match foot.datum {
                 // On a piece x − x_m is along the normal, so g · (x − x_m) = |x − x_m| q.
-                Datum::Neumann { gradient } => affine(&w, 1.0, gradient.dot(&(x - at))),
+                Datum::Neumann { gradient } => w.affine(1.0, gradient.dot(&(x - at))),
                 // The foot is the midpoint of the ghost and its mirror point.
-                Datum::Dirichlet { value } => affine(&w, -1.0, 2.0 * value),
+                Datum::Dirichlet { value } => w.affine(-1.0, 2.0 * value),
             };
             disc.ghosts.push(Ghost {
                 position: x,
@@ -104,7 +81,7 @@ impl BoundaryTreatment for FixedGhost {
                 // A boundary point with no fluid particle in reach, or only a degenerate fit (the
                 // triangle's 45° vertices), has no first-order pressure to report.
                 Datum::Neumann { .. } => match interpolate(b.position, &mut near) {
-                    Some(w) if !w.shepard => affine(&w, 1.0, 0.0),
+                    Some(w) if !w.shepard => w.affine(1.0, 0.0),
                     _ => {
                         skipped += 1;
                         continue;

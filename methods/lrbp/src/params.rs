@@ -1,7 +1,7 @@
 //! Tuning parameters of LRBP. The paper leaves these choices open; each default is one
 //! defensible reading, explained in the crate README.
 
-use bcbench_core::Error;
+use bcbench_core::{Error, check_param};
 
 /// Parameters of [`crate::Lrbp`]. Every field has a default; a manifest may set any of them.
 ///
@@ -69,15 +69,9 @@ impl Default for LrbpParams {
     }
 }
 
+/// `value` in `[lo, hi]` ([`check_param`]).
 fn range(name: &str, value: f64, lo: f64, hi: f64, unit: &str) -> Result<(), Error> {
-    if value.is_finite() && value >= lo && value <= hi {
-        Ok(())
-    } else {
-        Err(Error::Parameter {
-            name: name.into(),
-            message: format!("must lie in [{lo}, {hi}]{unit}, got {value}"),
-        })
-    }
+    check_param(name, value, lo..=hi, unit)
 }
 
 fn count(name: &str, value: usize, lo: usize, hi: usize) -> Result<(), Error> {

@@ -1,8 +1,6 @@
 //! The registered boundary treatment `"lrbp"`.
 
-use bcbench_core::{
-    BoundaryTreatment, Capabilities, Discretisation, Error, Plugin, PluginInfo, Setup,
-};
+use bcbench_core::{BoundaryTreatment, Capabilities, Discretisation, Error, Setup};
 
 use crate::LrbpParams;
 
@@ -19,31 +17,17 @@ impl Lrbp {
     }
 }
 
-impl Plugin for Lrbp {
-    const INFO: PluginInfo = PluginInfo {
-        name: "lrbp",
-        summary: "local regular background particles closed by weak-form balances on Q2 cells",
-        reference: "Sun et al., J. Mar. Sci. Eng. 11 (2023) 2183, Section 2",
-    };
-    type Params = LrbpParams;
-
-    fn from_params(params: LrbpParams) -> Result<Self, Error> {
-        params.validate()?;
-        Ok(Self { params })
-    }
-}
+bcbench_core::validated_plugin!(Lrbp(LrbpParams) {
+    name: "lrbp",
+    summary: "local regular background particles closed by weak-form balances on Q2 cells",
+    reference: "Sun et al., J. Mar. Sci. Eng. 11 (2023) 2183, Section 2",
+});
 
 impl BoundaryTreatment for Lrbp {
     /// Neumann and Dirichlet pieces, curved pieces, concave corners (the balance regions
     /// are cut exactly, without assuming convexity) and perturbed particles.
     fn capabilities(&self) -> Capabilities {
-        Capabilities {
-            neumann: true,
-            dirichlet: true,
-            curved: true,
-            concave_corners: true,
-            irregular_particles: true,
-        }
+        Capabilities::ALL
     }
 
     fn discretise(&self, setup: &Setup<'_>) -> Result<Discretisation, Error> {

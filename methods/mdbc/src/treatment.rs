@@ -2,11 +2,11 @@
 
 use bcbench_core::{
     Affine, BoundaryProbe, BoundaryTreatment, Capabilities, CellList, Discretisation, Error, Ghost,
-    NodeRef, Plugin, PluginInfo, Setup, Vec2,
+    Plugin, Setup, Vec2,
 };
 
 use crate::MdbcParams;
-use crate::interpolation::{Weights, weights};
+use crate::interpolation::weights;
 use bcbench_wall_sites::{Datum, boundary_datum, dummy_sites, foot};
 
 /// The modified dynamic boundary condition of English et al. (2022). See the crate
@@ -16,40 +16,17 @@ pub struct Mdbc {
     params: MdbcParams,
 }
 
-impl Plugin for Mdbc {
-    const INFO: PluginInfo = PluginInfo {
-        name: "mdbc",
-        summary: "boundary particles valued by corrected SPH at mirrored ghost nodes, plus the Neumann datum",
-        reference: "English, Dominguez, Vacondio et al., Comp. Part. Mech. 9 (2022) 1-15, doi:10.1007/s40571-021-00403-3",
-    };
-    type Params = MdbcParams;
-
-    fn from_params(params: MdbcParams) -> Result<Self, Error> {
-        params.validate()?;
-        Ok(Self { params })
-    }
-}
-
-/// `scale · Σ c_f p_f + constant` as an affine expression.
-fn affine(w: &Weights, scale: f64, constant: f64) -> Affine {
-    Affine {
-        terms: w
-            .terms
-            .iter()
-            .map(|&(f, c)| (NodeRef::Fluid(f), scale * c))
-            .collect(),
-        constant,
-    }
-}
+bcbench_core::validated_plugin!(Mdbc(MdbcParams) {
+    name: "mdbc",
+    summary: "boundary particles valued by corrected SPH at mirrored ghost nodes, plus the Neumann datum",
+    reference: "English, Dominguez, Vacondio et al., Comp. Part. Mech. 9 (2022) 1-15, doi:10.1007/s40571-021-00403-3",
+});
 
 impl BoundaryTreatment for Mdbc {
     fn capabilities(&self) -> Capabilities {
         // Concave corners are untested: the mirror rules and the dummy averages near a notch
         // have not been measured, so they are not declared.
-        Capabilities {
-            concave_corners: false,
-            ..Capabilities::default()
-        }
+        Capabilities::CONVEX
     }
 
     fn discretise(&self, setup: &Setup<'_>) -> Result<Discretisation, Error> {
@@ -83,13 +60,13 @@ impl BoundaryTreatment for Mdbc {
                 Datum::Neumann { gradient } => {
                     let w = interpolate(foot.shifted, &mut near)?;
                     shepard += usize::from(w.shepard);
-                    affine(&w, 1.0, gradient.dot(&(x - foot.shifted)))
+                    w.affine(1.0, gradient.dot(&(x - foot.shifted)))
                 }
                 // The foot is the midpoint of the particle and its ghost node.
                 Datum::Dirichlet { value } => {
                     let w = interpolate(foot.mirror, &mut near)?;
                     shepard += usize::from(w.shepard);
-                    affine(&w, -1.0, 2.0 * value)
+                    w.affine(-1.0, 2.0 * value)
                 }
             };
             disc.ghosts.push(Ghost {
@@ -109,7 +86,7 @@ impl BoundaryTreatment for Mdbc {
                 // A boundary point with no fluid particle in reach, or only a degenerate fit (the
                 // triangle's 45° vertices), has no first-order pressure to report.
                 Datum::Neumann { .. } => match interpolate(b.position, &mut near) {
-                    Ok(w) if !w.shepard => affine(&w, 1.0, 0.0),
+                    Ok(w) if !w.shepard => w.affine(1.0, 0.0),
                     _ => {
                         skipped += 1;
                         continue;

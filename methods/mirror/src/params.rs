@@ -1,6 +1,8 @@
 //! Tuning parameters of the mirror-particle treatment.
 
-use bcbench_core::Error;
+use std::ops::Bound::{Excluded, Included};
+
+use bcbench_core::{Error, check_param};
 
 /// Parameters of [`crate::Mirror`]. Every field has a default; a manifest may set any of them.
 ///
@@ -24,13 +26,12 @@ impl Default for MirrorParams {
 impl MirrorParams {
     /// Checks the ranges: `reach` must lie in (0, 2].
     pub fn validate(&self) -> Result<(), Error> {
-        if !(self.reach > 0.0 && self.reach <= 2.0) {
-            return Err(Error::Parameter {
-                name: "reach".into(),
-                message: format!("must lie in (0, 2] (units of r_e), got {}", self.reach),
-            });
-        }
-        Ok(())
+        check_param(
+            "reach",
+            self.reach,
+            (Excluded(0.0), Included(2.0)),
+            " (units of r_e)",
+        )
     }
 }
 

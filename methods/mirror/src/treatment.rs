@@ -1,8 +1,6 @@
 //! The registered treatment `"mirror"`.
 
-use bcbench_core::{
-    BoundaryTreatment, Capabilities, Discretisation, Error, Plugin, PluginInfo, Setup,
-};
+use bcbench_core::{BoundaryTreatment, Capabilities, Discretisation, Error, Plugin, Setup};
 
 use crate::MirrorParams;
 use crate::images::mirror_images;
@@ -23,29 +21,18 @@ impl Mirror {
     }
 }
 
-impl Plugin for Mirror {
-    const INFO: PluginInfo = PluginInfo {
-        name: "mirror",
-        summary: "mirror particles: images of near-wall particles across the wall, plus corner images",
-        reference: "Xie, H.; Koshizuka, S.; Oka, Y. Modelling of a single drop impact onto liquid \
-                    film using particle method. Int. J. Numer. Methods Fluids 2004, 45, 1009–1023",
-    };
-    type Params = MirrorParams;
-
-    fn from_params(params: MirrorParams) -> Result<Self, Error> {
-        params.validate()?;
-        Ok(Self { params })
-    }
-}
+bcbench_core::validated_plugin!(Mirror(MirrorParams) {
+    name: "mirror",
+    summary: "mirror particles: images of near-wall particles across the wall, plus corner images",
+    reference: "Xie, H.; Koshizuka, S.; Oka, Y. Modelling of a single drop impact onto liquid \
+                film using particle method. Int. J. Numer. Methods Fluids 2004, 45, 1009–1023",
+});
 
 impl BoundaryTreatment for Mirror {
     /// Everything but concave corners, where the reflection across one wall lands in the
     /// fluid next to the other.
     fn capabilities(&self) -> Capabilities {
-        Capabilities {
-            concave_corners: false,
-            ..Capabilities::default()
-        }
+        Capabilities::CONVEX
     }
 
     fn discretise(&self, setup: &Setup<'_>) -> Result<Discretisation, Error> {

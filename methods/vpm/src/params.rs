@@ -1,6 +1,6 @@
 //! Tuning parameters of the virtual particle method.
 
-use bcbench_core::Error;
+use bcbench_core::{Error, check_param};
 
 /// Parameters of [`crate::Vpm`]. Every field has a default; a manifest may set any of them.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
@@ -28,21 +28,12 @@ impl Default for VpmParams {
 impl VpmParams {
     /// Checks the ranges.
     pub fn validate(&self) -> Result<(), Error> {
-        if !(0.0..1.0).contains(&self.wall_depth) {
-            return Err(Error::Parameter {
-                name: "wall_depth".into(),
-                message: format!("must lie in [0, 1) (units of dr), got {}", self.wall_depth),
-            });
-        }
-        if !(0.0..=3.0).contains(&self.dummy_depth) {
-            return Err(Error::Parameter {
-                name: "dummy_depth".into(),
-                message: format!(
-                    "must lie in [0, 3] (units of r_e), got {}",
-                    self.dummy_depth
-                ),
-            });
-        }
-        Ok(())
+        check_param("wall_depth", self.wall_depth, 0.0..1.0, " (units of dr)")?;
+        check_param(
+            "dummy_depth",
+            self.dummy_depth,
+            0.0..=3.0,
+            " (units of r_e)",
+        )
     }
 }

@@ -4,7 +4,7 @@ use std::collections::HashSet;
 
 use bcbench_core::{
     Affine, BoundaryProbe, BoundaryTreatment, CellList, Closure, ConditionKind, Discretisation,
-    Error, ExtraNode, Ghost, NodeRef, Plugin, PluginInfo, Row, Setup, Vec2,
+    Error, ExtraNode, Ghost, NodeRef, Row, Setup, Vec2,
 };
 
 use crate::VpmParams;
@@ -15,19 +15,11 @@ pub struct Vpm {
     params: VpmParams,
 }
 
-impl Plugin for Vpm {
-    const INFO: PluginInfo = PluginInfo {
-        name: "vpm",
-        summary: "virtual particles: PPE wall particles plus dummy layers copying the wall pressure",
-        reference: "Koshizuka & Oka, Nucl. Sci. Eng. 123 (1996) 421-434",
-    };
-    type Params = VpmParams;
-
-    fn from_params(params: VpmParams) -> Result<Self, Error> {
-        params.validate()?;
-        Ok(Self { params })
-    }
-}
+bcbench_core::validated_plugin!(Vpm(VpmParams) {
+    name: "vpm",
+    summary: "virtual particles: PPE wall particles plus dummy layers copying the wall pressure",
+    reference: "Koshizuka & Oka, Nucl. Sci. Eng. 123 (1996) 421-434",
+});
 
 /// A lattice site next to the wall.
 struct Site {

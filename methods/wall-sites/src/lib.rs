@@ -1,6 +1,7 @@
 //! bcbench-wall-sites: the wall region on the lattice, and what the boundary data say at each
 //! of its sites. Shared by the treatments that value lattice dummies through a mirror point
-//! (`mdbc`, `ghost`); it is a helper library, not a plugin.
+//! (`mdbc`, `ghost`) or a kernel average (`adami`), with the common part of their
+//! interpolations ([`fit`]); it is a helper library, not a plugin.
 //!
 //! Dummy sites are the lattice nodes `origin + dr (i, j)` that carry no fluid particle, lie no
 //! deeper than `r_e` outside Γ and have a fluid particle within `r_e` (every other node is
@@ -17,7 +18,11 @@
 
 use std::collections::HashSet;
 
-use bcbench_core::{BoundaryPoint, CellList, ConditionKind, Particles, Problem, Vec2};
+pub mod fit;
+#[cfg(feature = "testing")]
+pub mod testing;
+
+use bcbench_core::{BoundaryPoint, CellList, ConditionKind, Nearest, Particles, Problem, Vec2};
 
 /// What the boundary data say at a foot point.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -113,9 +118,20 @@ fn piece_datum(problem: &Problem, piece: usize, t: f64) -> Datum {
     }
 }
 
-/// The foot of `x` on Γ and its datum.
-/// `plane` is the inward shift of the reflection line of [`Foot::shifted`].
-pub fn foot(problem: &Problem, x: Vec2, dr: f64, plane: f64) -> Foot {
+/// The nearest point of Γ to a site and the datum there, without the mirror points of
+/// [`Foot`] (nor [`foot`]'s acute-corner fallback): what a treatment that averages the fluid
+/// around the site itself needs.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SiteDatum {
+    /// Whether the nearest point is a vertex reached off the pieces' normals.
+    pub vertex: bool,
+    /// The datum there: the vertex's (both pieces' data) at a vertex, the piece's otherwise.
+    pub datum: Datum,
+}
+
+/// [`site_datum`], with the nearest boundary point, the site's distance along its normal and
+/// the index of the nearest vertex.
+fn locate(problem: &Problem, x: Vec2, dr: f64) -> (SiteDatum, Nearest, f64, usize) {
     let near = problem.domain.nearest(x);
     let d = x - near.point;
     let along = d.dot(&near.normal);
@@ -132,6 +148,18 @@ pub fn foot(problem: &Problem, x: Vec2, dr: f64, plane: f64) -> Foot {
     } else {
         piece_datum(problem, near.piece, near.t)
     };
+    (SiteDatum { vertex, datum }, near, along, v)
+}
+
+/// The nearest point of `x` on Γ (sites within `1e-9 dr` of it count as on it) and its datum.
+pub fn site_datum(problem: &Problem, x: Vec2, dr: f64) -> SiteDatum {
+    locate(problem, x, dr).0
+}
+
+/// The foot of `x` on Γ and its datum.
+/// `plane` is the inward shift of the reflection line of [`Foot::shifted`].
+pub fn foot(problem: &Problem, x: Vec2, dr: f64, plane: f64) -> Foot {
+    let (SiteDatum { vertex, datum }, near, along, v) = locate(problem, x, dr);
     let (mut datum, mut vertex) = (datum, vertex);
     let (mirror, mut shifted) = if vertex {
         // The moved lines n_k · (y − x_v) = −plane meet at the moved vertex.

@@ -1,0 +1,94 @@
+//! What the linear interpolations of `ghost` (moving least squares) and `mdbc` (corrected
+//! SPH) have in common: the Wendland C2 kernel, the guarded inverse of the 3 × 3 system, the
+//! Shepard fallback, and the wall value as an affine expression of fluid unknowns. Each
+//! treatment keeps its own system.
+
+use bcbench_core::{Affine, NodeRef};
+use nalgebra::{Matrix3, Vector3};
+
+/// The weights of the interpolated value at a point, over fluid particle indices.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Weights {
+    /// `(fluid index, c_f)`, in ascending index order.
+    pub terms: Vec<(usize, f64)>,
+    /// Whether the system was too ill-conditioned and the Shepard (zeroth-order) value was
+    /// used instead.
+    pub shepard: bool,
+}
+
+impl Weights {
+    /// The Shepard weights `W_f / Σ W` of `(fluid index, W_f)` pairs whose sum is `sum`.
+    pub fn shepard(kernel: impl Iterator<Item = (usize, f64)>, sum: f64) -> Self {
+        Self {
+            terms: kernel.map(|(f, w)| (f, w / sum)).collect(),
+            shepard: true,
+        }
+    }
+
+    /// `scale · Σ c_f p_f + constant` as an affine expression of the fluid unknowns.
+    pub fn affine(&self, scale: f64, constant: f64) -> Affine {
+        Affine {
+            terms: self
+                .terms
+                .iter()
+                .map(|&(f, c)| (NodeRef::Fluid(f), scale * c))
+                .collect(),
+            constant,
+        }
+    }
+}
+
+/// The Wendland C2 kernel `(1 − u)⁴ (1 + 4u)` at `u = r / R`, unnormalised (the
+/// normalisation cancels in every ratio it enters); zero for `u ≥ 1`.
+pub fn wendland(u: f64) -> f64 {
+    if u >= 1.0 {
+        return 0.0;
+    }
+    let a = 1.0 - u;
+    a * a * a * a * (1.0 + 4.0 * u)
+}
+
+/// The reciprocal 1-norm condition number of `a` given its inverse.
+fn rcond(a: &Matrix3<f64>, inv: &Matrix3<f64>) -> f64 {
+    let norm1 = |m: &Matrix3<f64>| {
+        (0..3)
+            .map(|j| (0..3).map(|i| m[(i, j)].abs()).sum::<f64>())
+            .fold(0.0, f64::max)
+    };
+    1.0 / (norm1(a) * norm1(inv))
+}
+
+/// The first row `e₀ᵀ a⁻¹` of the inverse of `a`, if `a` is invertible with a finite inverse
+/// and a reciprocal condition number of at least `min_rcond`; `None` calls for the Shepard
+/// fallback.
+pub fn first_inverse_row(a: &Matrix3<f64>, min_rcond: f64) -> Option<Vector3<f64>> {
+    let inv = a.try_inverse()?;
+    (rcond(a, &inv) >= min_rcond && inv.iter().all(|v| v.is_finite()))
+        .then(|| inv.row(0).transpose())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn wendland_is_positive_inside_and_zero_outside() {
+        assert_eq!(wendland(0.0), 1.0);
+        assert!(wendland(0.9995) > 0.0);
+        assert_eq!(wendland(1.0), 0.0);
+        assert_eq!(wendland(1.5), 0.0);
+    }
+
+    #[test]
+    fn singular_and_ill_conditioned_systems_have_no_row() {
+        let id = Matrix3::identity();
+        assert_eq!(
+            first_inverse_row(&id, 0.5),
+            Some(Vector3::new(1.0, 0.0, 0.0))
+        );
+        assert_eq!(first_inverse_row(&Matrix3::zeros(), 0.0), None);
+        let flat = Matrix3::from_diagonal(&Vector3::new(1.0, 1.0, 1e-9));
+        assert_eq!(first_inverse_row(&flat, 1e-6), None);
+        assert!(first_inverse_row(&flat, 1e-12).is_some());
+    }
+}
