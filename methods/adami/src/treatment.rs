@@ -1,13 +1,13 @@
 //! Dummy particles with Adami's pressure: a kernel average of extrapolated fluid pressures.
 
 use bcbench_core::{
-    Affine, BoundaryProbe, BoundaryTreatment, Capabilities, CellList, Discretisation, Error, Ghost,
-    NodeRef, Particles, Plugin, Setup, Vec2,
+    Affine, BoundaryTreatment, Capabilities, CellList, Discretisation, Error, Ghost, NodeRef,
+    Particles, Plugin, Setup, Vec2,
 };
 
 use crate::AdamiParams;
 use bcbench_wall_sites::fit::wendland;
-use bcbench_wall_sites::{Datum, boundary_datum, dummy_sites, site_datum};
+use bcbench_wall_sites::{Datum, dummy_sites, probes, site_datum};
 
 /// The dummy-particle wall of Adami, Hu & Adams (2012). See the crate documentation.
 #[derive(Debug, Clone, Default)]
@@ -77,10 +77,7 @@ impl BoundaryTreatment for Adami {
             let value = match foot.datum {
                 Datum::Dirichlet { value } => {
                     dirichlet += 1;
-                    Affine {
-                        terms: Vec::new(),
-                        constant: value,
-                    }
+                    Affine::constant(value)
                 }
                 Datum::Neumann { gradient } => {
                     extrapolated_average(&cells, particles, x, gradient, radius, &mut near)
@@ -101,30 +98,12 @@ impl BoundaryTreatment for Adami {
             });
         }
 
-        // Wall pressure: the same average at the boundary point, or the Dirichlet value.
-        for b in problem.domain.sample_boundary(dr) {
-            let value = match boundary_datum(problem, &b) {
-                Datum::Dirichlet { value } => Affine {
-                    terms: Vec::new(),
-                    constant: value,
-                },
-                Datum::Neumann { gradient } => {
-                    match extrapolated_average(
-                        &cells, particles, b.position, gradient, radius, &mut near,
-                    ) {
-                        Some(v) => v,
-                        // A boundary point with no fluid in reach (a sharp corner on a coarse
-                        // lattice) has no pressure to report.
-                        None => continue,
-                    }
-                }
-            };
-            disc.probes.push(BoundaryProbe {
-                position: b.position,
-                arc_length: b.arc_length,
-                value,
-            });
-        }
+        // Wall pressure: the same average at the boundary point, or the Dirichlet value. A
+        // boundary point with no fluid in reach (a sharp corner on a coarse lattice) has no
+        // pressure to report.
+        (disc.probes, _) = probes(problem, dr, |b, gradient| {
+            extrapolated_average(&cells, particles, b.position, gradient, radius, &mut near)
+        });
         disc.diagnostics = vec![
             ("dummies".into(), disc.ghosts.len() as f64),
             ("dummies_at_vertices".into(), vertex_feet as f64),

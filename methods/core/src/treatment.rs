@@ -29,6 +29,14 @@ pub struct Affine {
 }
 
 impl Affine {
+    /// The constant `value`, on no node.
+    pub fn constant(value: f64) -> Self {
+        Self {
+            terms: Vec::new(),
+            constant: value,
+        }
+    }
+
     /// The value of one node.
     pub fn node(node: NodeRef) -> Self {
         Self {

@@ -42,10 +42,7 @@ pub(crate) fn wall_probes(setup: &Setup<'_>) -> Vec<BoundaryProbe> {
         let dirichlet = problem.condition(b.piece) == ConditionKind::Dirichlet
             || (at_vertex && problem.condition((b.piece + n - 1) % n) == ConditionKind::Dirichlet);
         let value = if dirichlet {
-            Affine {
-                terms: Vec::new(),
-                constant: problem.dirichlet(b.position),
-            }
+            Affine::constant(problem.dirichlet(b.position))
         } else {
             let i = nearest(&cells, b.position, setup.ctx.re, &mut found);
             let s = (b.position - positions[i]).dot(&b.normal);

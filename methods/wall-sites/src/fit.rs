@@ -3,8 +3,15 @@
 //! Shepard fallback, and the wall value as an affine expression of fluid unknowns. Each
 //! treatment keeps its own system.
 
-use bcbench_core::{Affine, NodeRef};
+use bcbench_core::{Affine, CellList, NodeRef, Vec2};
 use nalgebra::{Matrix3, Vector3};
+
+/// A linear interpolation: `(cells, x, radius, min_rcond, near)` → the weights at `x` from
+/// the points of `cells` within `radius` (`near` is scratch space), Shepard weights below the
+/// reciprocal condition number `min_rcond`, `None` when no point lies inside the kernel.
+pub trait Interpolation: Fn(&CellList, Vec2, f64, f64, &mut Vec<usize>) -> Option<Weights> {}
+
+impl<F: Fn(&CellList, Vec2, f64, f64, &mut Vec<usize>) -> Option<Weights>> Interpolation for F {}
 
 /// The weights of the interpolated value at a point, over fluid particle indices.
 #[derive(Debug, Clone, PartialEq)]

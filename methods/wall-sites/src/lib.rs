@@ -22,7 +22,12 @@ pub mod fit;
 #[cfg(feature = "testing")]
 pub mod testing;
 
-use bcbench_core::{BoundaryPoint, CellList, ConditionKind, Nearest, Particles, Problem, Vec2};
+use bcbench_core::{
+    Affine, BoundaryPoint, BoundaryProbe, CellList, ConditionKind, Discretisation, Error, Ghost,
+    Nearest, Particles, Problem, Setup, Vec2,
+};
+
+use crate::fit::Interpolation;
 
 /// What the boundary data say at a foot point.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -214,6 +219,131 @@ pub fn boundary_datum(problem: &Problem, b: &BoundaryPoint) -> Datum {
     } else {
         piece_datum(problem, b.piece, b.t)
     }
+}
+
+/// How a mirror-site treatment names and sizes its sites (see [`mirror_sites`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct MirrorSites {
+    /// The treatment's registered name, for errors.
+    pub treatment: &'static str,
+    /// The [`Ghost::class`] of every site.
+    pub class: &'static str,
+    /// The diagnostics' name of the sites (`"<sites>"`, `"<sites>_at_vertices"`).
+    pub sites: &'static str,
+    /// The kernel radius of the interpolation, in units of `r_e`.
+    pub support: f64,
+    /// The reciprocal condition number below which the interpolation takes Shepard weights.
+    pub min_rcond: f64,
+    /// The inward shift of the Neumann reflection line, in units of `dr`.
+    pub plane: f64,
+}
+
+/// The discretisation of a treatment that values every dummy site `x` by `interpolate` at
+/// its mirror point, with the boundary datum:
+///
+/// ```text
+/// p_x = p(x_s) + g · (x − x_s)     (Neumann: x_s the shifted mirror point, g the datum)
+/// p_x = 2 p̄ − p(x_m)               (Dirichlet: the foot is the midpoint of x and x_m)
+/// ```
+///
+/// and probes the wall pressure by `interpolate` at the boundary sample points (none where
+/// the fit falls back to Shepard weights or no fluid is in reach). Diagnostics: the sites,
+/// those with a vertex foot, the Shepard fallbacks, the probes without a fit and the kernel
+/// radius over `dr`.
+///
+/// # Errors
+/// [`Error::Unsupported`] if a mirror point has no fluid particle within the kernel radius.
+pub fn mirror_sites(
+    setup: &Setup<'_>,
+    spec: &MirrorSites,
+    interpolate: impl Interpolation,
+) -> Result<Discretisation, Error> {
+    let problem = setup.problem;
+    let particles = setup.particles;
+    let dr = setup.ctx.dr;
+    let radius = spec.support * setup.ctx.re;
+    let plane = spec.plane * dr;
+    let cells = CellList::new(&particles.positions, radius);
+    let mut near = Vec::new();
+    let weights =
+        |x: Vec2, near: &mut Vec<usize>| interpolate(&cells, x, radius, spec.min_rcond, near);
+    let mut disc = Discretisation::default();
+    let (mut vertex_feet, mut shepard) = (0usize, 0usize);
+
+    for x in dummy_sites(problem, particles, setup.ctx.re) {
+        let foot = foot(problem, x, dr, plane);
+        vertex_feet += usize::from(foot.vertex);
+        let at = match foot.datum {
+            Datum::Neumann { .. } => foot.shifted,
+            Datum::Dirichlet { .. } => foot.mirror,
+        };
+        let w = weights(at, &mut near).ok_or_else(|| Error::Unsupported {
+            treatment: spec.treatment.into(),
+            message: format!(
+                "no fluid particle within the kernel radius {radius:.4e} of ({:.6}, {:.6})",
+                at.x, at.y
+            ),
+        })?;
+        shepard += usize::from(w.shepard);
+        let value = match foot.datum {
+            // On a piece x − x_s is along the normal, so g · (x − x_s) = |x − x_s| q; at a
+            // vertex g is the whole gradient.
+            Datum::Neumann { gradient } => w.affine(1.0, gradient.dot(&(x - at))),
+            Datum::Dirichlet { value } => w.affine(-1.0, 2.0 * value),
+        };
+        disc.ghosts.push(Ghost {
+            position: x,
+            class: spec.class,
+            value,
+        });
+    }
+
+    // A boundary point with no fluid particle in reach, or only a degenerate fit (the
+    // triangle's 45° vertices), has no first-order pressure to report.
+    let skipped;
+    (disc.probes, skipped) = probes(problem, dr, |b, _| {
+        weights(b.position, &mut near)
+            .filter(|w| !w.shepard)
+            .map(|w| w.affine(1.0, 0.0))
+    });
+    disc.diagnostics = vec![
+        (spec.sites.into(), disc.ghosts.len() as f64),
+        (format!("{}_at_vertices", spec.sites), vertex_feet as f64),
+        ("shepard_fallbacks".into(), shepard as f64),
+        ("probes_without_fit".into(), skipped as f64),
+        ("kernel_radius_over_dr".into(), radius / dr),
+    ];
+    Ok(disc)
+}
+
+/// The wall-pressure probes at the boundary sample points of spacing `dr`: the Dirichlet
+/// value, or what `neumann` makes of a point and its Neumann gradient (`None`: no probe
+/// there). Returns the probes and the number of points `neumann` declined.
+pub fn probes(
+    problem: &Problem,
+    dr: f64,
+    mut neumann: impl FnMut(&BoundaryPoint, Vec2) -> Option<Affine>,
+) -> (Vec<BoundaryProbe>, usize) {
+    let mut out = Vec::new();
+    let mut declined = 0;
+    for b in problem.domain.sample_boundary(dr) {
+        let value = match boundary_datum(problem, &b) {
+            Datum::Dirichlet { value } => Affine::constant(value),
+            Datum::Neumann { gradient } => match neumann(&b, gradient) {
+                Some(v) => v,
+                None => {
+                    declined += 1;
+                    continue;
+                }
+            },
+        };
+        out.push(BoundaryProbe {
+            position: b.position,
+            arc_length: b.arc_length,
+            value,
+        });
+    }
+    (out, declined)
 }
 
 /// The dummy sites (see the module documentation), in lattice order (row by row).

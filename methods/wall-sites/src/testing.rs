@@ -7,13 +7,7 @@ use std::sync::Arc;
 use bcbench_core::testing::{Case, Quadratic, WallStudy, exp_sin, paper_shapes};
 use bcbench_core::{BoundaryPlugin, CellList, ConditionKind, SplitMix64, Vec2};
 
-use crate::fit::Weights;
-
-/// An interpolation: the weights at a point from the particles of a cell list within a
-/// radius, refusing systems below a reciprocal condition number.
-pub trait Interpolation: Fn(&CellList, Vec2, f64, f64, &mut Vec<usize>) -> Option<Weights> {}
-
-impl<F: Fn(&CellList, Vec2, f64, f64, &mut Vec<usize>) -> Option<Weights>> Interpolation for F {}
+use crate::fit::Interpolation;
 
 /// The lattice of spacing `dr` on `[-8 dr, 8 dr]²`, keeping the nodes `keep` accepts.
 fn lattice(dr: f64, keep: impl Fn(Vec2) -> bool) -> Vec<Vec2> {
