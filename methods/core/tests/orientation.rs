@@ -71,20 +71,14 @@ struct LeastSquares {
 }
 
 impl Stencil for LeastSquares {
-    fn laplacian(
-        &self,
-        centre: Vec2,
-        neighbours: &[Vec2],
-        weights: &mut Vec<f64>,
-    ) -> Result<(), StencilError> {
-        weights.clear();
-        let w =
-            ls_weights(centre, neighbours, self.re).ok_or_else(|| StencilError::Degenerate {
-                scheme: "test-ls".into(),
-                at: centre,
-                message: "singular moment matrix".into(),
-            })?;
-        weights.extend(w.iter().map(|w| w[2]));
+    fn laplacian(&self, c: Vec2, nb: &[Vec2], out: &mut Vec<f64>) -> Result<(), StencilError> {
+        out.clear();
+        let w = ls_weights(c, nb, self.re).ok_or_else(|| StencilError::Degenerate {
+            scheme: "test-ls".into(),
+            at: c,
+            message: "singular moment matrix".into(),
+        })?;
+        out.extend(w.iter().map(|w| w[2]));
         Ok(())
     }
 }

@@ -24,24 +24,19 @@ struct FivePointAt {
 }
 
 impl Stencil for FivePointAt {
-    fn laplacian(
-        &self,
-        centre: Vec2,
-        neighbours: &[Vec2],
-        weights: &mut Vec<f64>,
-    ) -> Result<(), StencilError> {
-        weights.clear();
+    fn laplacian(&self, c: Vec2, nb: &[Vec2], out: &mut Vec<f64>) -> Result<(), StencilError> {
+        out.clear();
         let h2 = self.dr * self.dr;
         let mut count = 0;
-        for x in neighbours {
-            let near = ((x - centre).norm() - self.dr).abs() < 1e-6 * self.dr;
+        for x in nb {
+            let near = ((x - c).norm() - self.dr).abs() < 1e-6 * self.dr;
             count += usize::from(near);
-            weights.push(if near { 1.0 / h2 } else { 0.0 });
+            out.push(if near { 1.0 / h2 } else { 0.0 });
         }
         if count != 4 {
             return Err(StencilError::TooFewNeighbours {
                 scheme: "five-point".into(),
-                at: centre,
+                at: c,
                 got: count,
                 needed: 4,
             });

@@ -65,13 +65,8 @@ struct Prepared<'a> {
 }
 
 impl Stencil for Prepared<'_> {
-    fn laplacian(
-        &self,
-        centre: Vec2,
-        neighbours: &[Vec2],
-        weights: &mut Vec<f64>,
-    ) -> Result<(), StencilError> {
-        laplacian(self.params, centre, neighbours, self.re, weights).map(|_| ())
+    fn laplacian(&self, x: Vec2, n: &[Vec2], w: &mut Vec<f64>) -> Result<(), StencilError> {
+        laplacian(self.params, x, n, self.re, w).map(|_| ())
     }
 }
 

@@ -43,13 +43,8 @@ struct Prepared {
 }
 
 impl Stencil for Prepared {
-    fn laplacian(
-        &self,
-        centre: Vec2,
-        neighbours: &[Vec2],
-        weights: &mut Vec<f64>,
-    ) -> Result<(), StencilError> {
-        laplacian(&self.kernel, self.lambda, centre, neighbours, weights)
+    fn laplacian(&self, x: Vec2, n: &[Vec2], w: &mut Vec<f64>) -> Result<(), StencilError> {
+        laplacian(&self.kernel, self.lambda, x, n, w)
     }
 }
 

@@ -6,7 +6,7 @@ use std::path::Path;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
-use super::{Drawn, FONT, FigureError, FigureFile, Plot, colour, find, render};
+use super::{Drawn, FONT, FigureError, FigureFile, Plot, colour, find, legend, render};
 use crate::{LoggedRun, RunRecord, Status};
 
 struct Panel {
@@ -70,14 +70,7 @@ impl Panel {
             )?
             .label("numerical")
             .legend(move |(x, y)| Circle::new((x + 10, y), 4, col.filled()));
-        chart
-            .configure_series_labels()
-            .position(SeriesLabelPosition::UpperRight)
-            .background_style(WHITE.mix(0.85))
-            .border_style(BLACK)
-            .label_font((FONT, 12).into_font())
-            .draw()?;
-        Ok(())
+        legend(&mut chart, SeriesLabelPosition::UpperRight, 0.85, 12)
     }
 }
 

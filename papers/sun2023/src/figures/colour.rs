@@ -3,8 +3,15 @@
 
 use plotters::style::RGBColor;
 
-/// Piecewise-linear interpolation through evenly spaced anchors, `t` clamped to [0, 1].
-fn through(anchors: &[(u8, u8, u8)], t: f64) -> RGBColor {
+/// The colour `0xRRGGBB`.
+fn rgb(hex: u32) -> RGBColor {
+    let [_, r, g, b] = hex.to_be_bytes();
+    RGBColor(r, g, b)
+}
+
+/// Piecewise-linear interpolation through evenly spaced anchors (`0xRRGGBB`), `t` clamped to
+/// [0, 1].
+fn through(anchors: &[u32], t: f64) -> RGBColor {
     let t = if t.is_finite() {
         t.clamp(0.0, 1.0)
     } else {
@@ -14,54 +21,31 @@ fn through(anchors: &[(u8, u8, u8)], t: f64) -> RGBColor {
     let k = (h.floor() as usize).min(anchors.len() - 2);
     let f = h - k as f64;
     let mix = |a: u8, b: u8| (a as f64 + f * (b as f64 - a as f64)).round() as u8;
-    let (a, b) = (anchors[k], anchors[k + 1]);
+    let (a, b) = (rgb(anchors[k]), rgb(anchors[k + 1]));
     RGBColor(mix(a.0, b.0), mix(a.1, b.1), mix(a.2, b.2))
 }
 
 /// A perceptually ordered dark-blue → green → yellow map (after matplotlib's viridis).
 pub(crate) fn sequential(t: f64) -> RGBColor {
-    const ANCHORS: [(u8, u8, u8); 9] = [
-        (68, 1, 84),
-        (71, 44, 122),
-        (59, 81, 139),
-        (44, 113, 142),
-        (33, 144, 141),
-        (39, 173, 129),
-        (92, 200, 99),
-        (170, 220, 50),
-        (253, 231, 37),
+    const ANCHORS: [u32; 9] = [
+        0x440154, 0x472c7a, 0x3b518b, 0x2c718e, 0x21908d, 0x27ad81, 0x5cc863, 0xaadc32, 0xfde725,
     ];
     through(&ANCHORS, t)
 }
 
 /// Blue (t = 0) → white (t = ½) → red (t = 1).
 pub(crate) fn diverging(t: f64) -> RGBColor {
-    const ANCHORS: [(u8, u8, u8); 5] = [
-        (49, 54, 149),
-        (116, 173, 209),
-        (247, 247, 247),
-        (244, 109, 67),
-        (165, 0, 38),
-    ];
+    const ANCHORS: [u32; 5] = [0x313695, 0x74add1, 0xf7f7f7, 0xf46d43, 0xa50026];
     through(&ANCHORS, t)
 }
 
 /// The i-th of ten distinguishable line colours.
 pub(crate) fn series(i: usize) -> RGBColor {
-    const PALETTE: [(u8, u8, u8); 10] = [
-        (31, 119, 180),
-        (255, 127, 14),
-        (44, 160, 44),
-        (214, 39, 40),
-        (148, 103, 189),
-        (140, 86, 75),
-        (227, 119, 194),
-        (127, 127, 127),
-        (188, 189, 34),
-        (23, 190, 207),
+    const PALETTE: [u32; 10] = [
+        0x1f77b4, 0xff7f0e, 0x2ca02c, 0xd62728, 0x9467bd, 0x8c564b, 0xe377c2, 0x7f7f7f, 0xbcbd22,
+        0x17becf,
     ];
-    let c = PALETTE[i % PALETTE.len()];
-    RGBColor(c.0, c.1, c.2)
+    rgb(PALETTE[i % PALETTE.len()])
 }
 
 /// The colour of a point kind: fluid blue, boundary points orange, background grey/black,

@@ -6,7 +6,7 @@ use std::path::Path;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
-use super::{Drawn, FONT, FigureError, FigureFile, Plot, colour, render, tick};
+use super::{Drawn, FONT, FigureError, FigureFile, Plot, colour, legend, render, tick};
 use crate::{LoggedRun, RunRecord, series};
 
 /// One method's curve: label and (dr, L2, L∞) points, coarsest first.
@@ -88,14 +88,7 @@ impl Convergence {
                 });
             chart.draw_series(pts.iter().map(|p| Circle::new(*p, 4, col.filled())))?;
         }
-        chart
-            .configure_series_labels()
-            .position(SeriesLabelPosition::LowerRight)
-            .background_style(WHITE.mix(0.9))
-            .border_style(BLACK)
-            .label_font((FONT, 13).into_font())
-            .draw()?;
-        Ok(())
+        legend(&mut chart, SeriesLabelPosition::LowerRight, 0.9, 13)
     }
 }
 

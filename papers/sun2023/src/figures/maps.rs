@@ -8,6 +8,7 @@
 use std::path::Path;
 
 use plotters::coord::Shift;
+use plotters::coord::types::RangedCoordf64;
 use plotters::prelude::*;
 
 use super::{Drawn, FONT, FigureError, FigureFile, LayoutStudy, Plot, colour, find, render, tick};
@@ -32,6 +33,39 @@ fn square(
     let (cx, cy) = (0.5 * (x0 + x1), 0.5 * (y0 + y1));
     (cx - half..cx + half, cy - half..cy + half)
 }
+
+/// A chart on `area` titled `title`, with the square ranges of `points` and a bare mesh of
+/// five ticks an axis; and the span of its axes.
+fn square_chart<'a, DB: DrawingBackend>(
+    area: &'a DrawingArea<DB, Shift>,
+    title: &str,
+    points: impl Iterator<Item = (f64, f64)>,
+) -> Result<(SquareChart<'a, DB>, f64), Box<dyn std::error::Error>>
+where
+    DB::ErrorType: 'static,
+{
+    let (xr, yr) = square(points);
+    let span = xr.end - xr.start;
+    let mut chart = ChartBuilder::on(area)
+        .caption(title, (FONT, 17).into_font())
+        .margin(8)
+        .x_label_area_size(32)
+        .y_label_area_size(45)
+        .build_cartesian_2d(xr, yr)?;
+    chart
+        .configure_mesh()
+        .disable_mesh()
+        .x_labels(5)
+        .y_labels(5)
+        .x_label_formatter(&tick)
+        .y_label_formatter(&tick)
+        .label_style((FONT, 12).into_font())
+        .draw()?;
+    Ok((chart, span))
+}
+
+/// The chart of [`square_chart`].
+type SquareChart<'a, DB> = ChartContext<'a, DB, Cartesian2d<RangedCoordf64, RangedCoordf64>>;
 
 /// The closed boundary polyline of a run.
 fn outline(fields: &RunFields) -> Vec<(f64, f64)> {
@@ -90,28 +124,14 @@ impl MapPanel {
     {
         let (w, _) = area.dim_in_pixel();
         let (map, bar) = area.split_horizontally(w.saturating_sub(110));
-        let (xr, yr) = square(
+        let (mut chart, span) = square_chart(
+            &map,
+            &self.title,
             self.points
                 .iter()
                 .map(|p| (p.0, p.1))
                 .chain(self.outline.iter().copied()),
-        );
-        let span = xr.end - xr.start;
-        let mut chart = ChartBuilder::on(&map)
-            .caption(&self.title, (FONT, 17).into_font())
-            .margin(8)
-            .x_label_area_size(32)
-            .y_label_area_size(45)
-            .build_cartesian_2d(xr, yr)?;
-        chart
-            .configure_mesh()
-            .disable_mesh()
-            .x_labels(5)
-            .y_labels(5)
-            .x_label_formatter(&tick)
-            .y_label_formatter(&tick)
-            .label_style((FONT, 12).into_font())
-            .draw()?;
+        )?;
         let limits = self.limits();
         let (pw, _) = chart.plotting_area().dim_in_pixel();
         let r = radius(self.dr, span, pw, 0.55);
@@ -198,23 +218,11 @@ impl LayoutPanel {
         // A legend of fixed height, so every panel of a figure has the same scale.
         let rows = LEGEND_ROWS.max(self.groups.len()) as u32;
         let (plot, legend) = area.split_vertically(h.saturating_sub(20 * rows + 12));
-        let (xr, yr) = square(self.groups.iter().flat_map(|g| g.1.iter().copied()));
-        let span = xr.end - xr.start;
-        let mut chart = ChartBuilder::on(&plot)
-            .caption(&self.title, (FONT, 17).into_font())
-            .margin(8)
-            .x_label_area_size(32)
-            .y_label_area_size(45)
-            .build_cartesian_2d(xr, yr)?;
-        chart
-            .configure_mesh()
-            .disable_mesh()
-            .x_labels(5)
-            .y_labels(5)
-            .x_label_formatter(&tick)
-            .y_label_formatter(&tick)
-            .label_style((FONT, 12).into_font())
-            .draw()?;
+        let (mut chart, span) = square_chart(
+            &plot,
+            &self.title,
+            self.groups.iter().flat_map(|g| g.1.iter().copied()),
+        )?;
         let (pw, _) = chart.plotting_area().dim_in_pixel();
         let r = radius(self.dr, span, pw, 0.36);
         if self.outline.len() > 2 {
@@ -470,24 +478,36 @@ pub fn pressure_maps_figure(
             panels.push(map_panel(r, f, true));
         }
     }
-    if panels.is_empty() {
-        return Ok(None);
-    }
-    let grid = Grid {
-        title: format!("Fig. 8: pressure and error of the perturbed layout of seed {seed}"),
+    two_column_maps(
+        format!("Fig. 8: pressure and error of the perturbed layout of seed {seed}"),
         panels,
-        cols: 2,
-        cell: (720, 620),
-    };
-    render(
-        &grid,
         dir,
         "fig8-maps",
         "Pressure (left) and error p_num − p_exact (right) at the fluid particles of one \
          perturbed layout: MPS-VPM (top) and MPS-LRBP (bottom). Each panel has its own colour \
          scale.",
     )
-    .map(Some)
+}
+
+/// The map panels in two columns of 720 × 620 pixels, rendered as `name` with `caption`;
+/// `None` without panels.
+fn two_column_maps(
+    title: String,
+    panels: Vec<MapPanel>,
+    dir: &Path,
+    name: &str,
+    caption: &str,
+) -> Result<Option<FigureFile>, FigureError> {
+    if panels.is_empty() {
+        return Ok(None);
+    }
+    let grid = Grid {
+        title,
+        panels,
+        cols: 2,
+        cell: (720, 620),
+    };
+    render(&grid, dir, name, caption).map(Some)
 }
 
 /// Fig. 11: error maps of the triangle and the quarter disc, MPS-VPM and MPS-LRBP.
@@ -503,21 +523,12 @@ pub fn error_maps_figure(
             }
         }
     }
-    if panels.is_empty() {
-        return Ok(None);
-    }
-    let grid = Grid {
-        title: "Fig. 11: error maps of the triangle and the quarter disc".into(),
+    two_column_maps(
+        "Fig. 11: error maps of the triangle and the quarter disc".into(),
         panels,
-        cols: 2,
-        cell: (720, 620),
-    };
-    render(
-        &grid,
         dir,
         "fig11-error-maps",
         "Error p_num − p_exact at the fluid particles of the triangle (top) and the quarter disc \
          (bottom): MPS-VPM (left) and MPS-LRBP (right). Each panel has its own colour scale.",
     )
-    .map(Some)
 }

@@ -76,6 +76,27 @@ pub(crate) trait Plot {
 /// The font family every text uses.
 pub(crate) const FONT: &str = "sans-serif";
 
+/// Draws the series legend of `chart` at `position`: a white box of opacity `opacity` with a
+/// black border, labels in [`FONT`] at `size`.
+pub(crate) fn legend<'a, DB: DrawingBackend + 'a, CT: plotters::coord::CoordTranslate>(
+    chart: &mut ChartContext<'a, DB, CT>,
+    position: SeriesLabelPosition,
+    opacity: f64,
+    size: u32,
+) -> Drawn
+where
+    DB::ErrorType: 'static,
+{
+    chart
+        .configure_series_labels()
+        .position(position)
+        .background_style(WHITE.mix(opacity))
+        .border_style(BLACK)
+        .label_font((FONT, size).into_font())
+        .draw()?;
+    Ok(())
+}
+
 /// Registers the embedded DejaVu Sans as the `sans-serif` family, once.
 fn register_fonts() -> Result<(), String> {
     static DONE: OnceLock<Result<(), String>> = OnceLock::new();

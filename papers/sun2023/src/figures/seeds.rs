@@ -7,7 +7,7 @@ use std::path::Path;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
-use super::{Drawn, FONT, FigureError, FigureFile, Plot, colour, render};
+use super::{Drawn, FONT, FigureError, FigureFile, Plot, colour, legend, render};
 use crate::stats::describe;
 use crate::tables::{PaperMethod, Reference};
 use crate::{LoggedRun, Status};
@@ -83,14 +83,7 @@ impl Seeds {
                 });
             chart.draw_series(pts.iter().map(|p| Circle::new(*p, 3, col.filled())))?;
         }
-        chart
-            .configure_series_labels()
-            .position(SeriesLabelPosition::UpperRight)
-            .background_style(WHITE.mix(0.9))
-            .border_style(BLACK)
-            .label_font((FONT, 13).into_font())
-            .draw()?;
-        Ok(())
+        legend(&mut chart, SeriesLabelPosition::UpperRight, 0.9, 13)
     }
 
     fn boxes<DB: DrawingBackend>(&self, area: &DrawingArea<DB, Shift>) -> Drawn
