@@ -12,47 +12,26 @@
 //! regular. Offsets are divided by `R`, so the reciprocal condition number of `M` measures the
 //! geometry of the neighbourhood, not its size.
 
-use bcbench_core::{CellList, Vec2};
-use bcbench_wall_sites::fit::{Weights, first_inverse_row, wendland};
+use bcbench_core::Vec2;
+use bcbench_wall_sites::fit::{Basis, wendland};
 use nalgebra::{Matrix3, Vector3};
 
-/// The MLS weights of the value at `x`, from the fluid particles of `cells` within
-/// `radius`. Falls back to the Shepard weights `W_f / Σ W` when the reciprocal condition
-/// number of `M` is below `min_rcond`. `None` when no fluid particle lies inside the kernel.
-pub(crate) fn weights(
-    cells: &CellList,
-    x: Vec2,
-    radius: f64,
-    min_rcond: f64,
-    near: &mut Vec<usize>,
-) -> Option<Weights> {
-    cells.within(x, radius, near);
-    let pts = cells.points();
-    let mut m = Matrix3::zeros();
-    let mut basis = Vec::with_capacity(near.len());
-    let mut sum = 0.0;
-    for &f in near.iter() {
-        let d = (pts[f] - x) / radius;
-        let w = wendland(d.norm());
-        if w <= 0.0 {
-            continue;
-        }
-        let p = Vector3::new(1.0, d.x, d.y);
-        m += w * p * p.transpose();
-        sum += w;
-        basis.push((f, w, p));
+/// The linear MLS basis `P_f = (1, d)` with the Wendland weight `W_f`.
+pub(crate) struct Mls;
+
+impl Basis for Mls {
+    type Row = Vector3<f64>;
+    fn row(&self, d: Vec2) -> (f64, Vector3<f64>) {
+        (wendland(d.norm()), Vector3::new(1.0, d.x, d.y))
     }
-    if sum <= 0.0 {
-        return None;
+    /// `W_f P_f P_fᵀ`.
+    fn moment(&self, w: f64, p: &Vector3<f64>) -> Matrix3<f64> {
+        w * p * p.transpose()
     }
-    let Some(e0) = first_inverse_row(&m, min_rcond) else {
-        return Some(Weights::shepard(basis.iter().map(|b| (b.0, b.1)), sum));
-    };
-    let terms = basis.iter().map(|(f, w, p)| (*f, w * e0.dot(p))).collect();
-    Some(Weights {
-        terms,
-        shepard: false,
-    })
+    /// `W_f e₀ᵀ M⁻¹ P_f`.
+    fn weight(&self, e0: &Vector3<f64>, w: f64, p: &Vector3<f64>) -> f64 {
+        w * e0.dot(p)
+    }
 }
 
 #[cfg(test)]
@@ -63,11 +42,11 @@ mod tests {
 
     #[test]
     fn exact_for_linear_fields_on_one_sided_supports() {
-        assert_exact_for_linear_fields(super::weights, 11, 1e-10);
+        assert_exact_for_linear_fields(&super::Mls, 11, 1e-10);
     }
 
     #[test]
     fn collinear_neighbours_fall_back_to_shepard() {
-        assert_collinear_falls_back(super::weights, 1e-10);
+        assert_collinear_falls_back(&super::Mls, 1e-10);
     }
 }

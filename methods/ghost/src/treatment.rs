@@ -3,7 +3,7 @@
 use bcbench_core::{BoundaryTreatment, Capabilities, Discretisation, Error, Plugin, Setup};
 
 use crate::FixedGhostParams;
-use crate::interpolation::weights;
+use crate::interpolation::Mls;
 use bcbench_wall_sites::{MirrorSites, mirror_sites};
 
 /// The fixed ghost particles of Marrone et al. (2011). See the crate documentation.
@@ -34,6 +34,6 @@ impl BoundaryTreatment for FixedGhost {
             min_rcond: self.params.min_rcond,
             plane: self.params.plane,
         };
-        mirror_sites(setup, &spec, weights)
+        mirror_sites(setup, &spec, &Mls)
     }
 }

@@ -14,63 +14,36 @@
 //! value is `p(x) = Σ_f c_f p_f` with `c_f = e₀ᵀ A⁻¹ ψ_f`; it is exact for linear fields on
 //! any neighbourhood that makes `A` regular.
 
-use bcbench_core::{CellList, Vec2};
-use bcbench_wall_sites::fit::{Weights, first_inverse_row, wendland};
+use bcbench_core::Vec2;
+use bcbench_wall_sites::fit::{Basis, wendland};
 use nalgebra::{Matrix3, Vector3};
 
-/// `(1 − u)⁴ (1 + 4u)` and `R ∂W/∂x_f = −20 (1 − u)³ (x_f − x)/R` of the Wendland C2 kernel of
-/// radius `R`, unnormalised (the normalisation cancels), with `d = (x_f − x)/R`, `u = |d|`.
-fn kernel(d: Vec2) -> (f64, Vec2) {
-    let u = d.norm();
-    if u >= 1.0 {
-        return (0.0, Vec2::zeros());
-    }
-    let a = 1.0 - u;
-    (wendland(u), -20.0 * a * a * a * d)
-}
+/// The kernel and kernel-gradient test row `ψ_f = (W_f, R ∇W_f)` against the linear Taylor
+/// column `(1, d)`, of the Wendland C2 kernel of radius `R`, unnormalised (the normalisation
+/// cancels), with `d = (x_f − x)/R`, `u = |d|` and `R ∂W/∂x_f = −20 (1 − u)³ d`.
+pub(crate) struct CorrectedSph;
 
-/// The interpolation weights at `x` from the fluid particles of `cells` within `radius`.
-/// Falls back to the Shepard weights `W_f / Σ W` when the corrected system's reciprocal
-/// condition number is below `min_rcond`. `None` when no fluid particle lies inside the
-/// kernel.
-pub(crate) fn weights(
-    cells: &CellList,
-    x: Vec2,
-    radius: f64,
-    min_rcond: f64,
-    near: &mut Vec<usize>,
-) -> Option<Weights> {
-    cells.within(x, radius, near);
-    let pts = cells.points();
-    let mut a = Matrix3::zeros();
-    let mut psi = Vec::with_capacity(near.len());
-    let mut sum = 0.0;
-    for &f in near.iter() {
-        let d = (pts[f] - x) / radius;
-        let (w, g) = kernel(d);
-        if w <= 0.0 {
-            continue;
-        }
-        let row = Vector3::new(w, g.x, g.y);
-        let col = Vector3::new(1.0, d.x, d.y);
-        a += row * col.transpose();
-        sum += w;
-        psi.push((f, row));
+impl Basis for CorrectedSph {
+    type Row = (Vector3<f64>, Vector3<f64>);
+    fn row(&self, d: Vec2) -> (f64, Self::Row) {
+        let u = d.norm();
+        let w = wendland(u);
+        let a = 1.0 - u;
+        let g = if u >= 1.0 {
+            Vec2::zeros()
+        } else {
+            -20.0 * a * a * a * d
+        };
+        (w, (Vector3::new(w, g.x, g.y), Vector3::new(1.0, d.x, d.y)))
     }
-    if sum <= 0.0 {
-        return None;
+    /// `ψ_f (1, d)ᵀ`.
+    fn moment(&self, _: f64, (row, col): &Self::Row) -> Matrix3<f64> {
+        row * col.transpose()
     }
-    let Some(e0) = first_inverse_row(&a, min_rcond) else {
-        return Some(Weights::shepard(
-            psi.iter().map(|(f, row)| (*f, row.x)),
-            sum,
-        ));
-    };
-    let terms = psi.iter().map(|(f, row)| (*f, e0.dot(row))).collect();
-    Some(Weights {
-        terms,
-        shepard: false,
-    })
+    /// `e₀ᵀ A⁻¹ ψ_f`.
+    fn weight(&self, e0: &Vector3<f64>, _: f64, (row, _): &Self::Row) -> f64 {
+        e0.dot(row)
+    }
 }
 
 #[cfg(test)]
@@ -81,11 +54,11 @@ mod tests {
 
     #[test]
     fn exact_for_linear_fields_on_one_sided_supports() {
-        assert_exact_for_linear_fields(super::weights, 7, 1e-6);
+        assert_exact_for_linear_fields(&super::CorrectedSph, 7, 1e-6);
     }
 
     #[test]
     fn collinear_neighbours_fall_back_to_shepard() {
-        assert_collinear_falls_back(super::weights, 1e-6);
+        assert_collinear_falls_back(&super::CorrectedSph, 1e-6);
     }
 }

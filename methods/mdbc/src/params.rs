@@ -1,8 +1,7 @@
 //! Tuning parameters of the modified dynamic boundary condition.
 
-use std::ops::Bound::{Excluded, Included};
-
-use bcbench_core::{Error, check_param};
+use bcbench_core::Error;
+use bcbench_wall_sites::fit::check_fit_params;
 
 /// Parameters of [`crate::Mdbc`], as written in a manifest (every field optional).
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
@@ -40,14 +39,6 @@ impl Default for MdbcParams {
 impl MdbcParams {
     /// Checks the ranges.
     pub fn validate(&self) -> Result<(), Error> {
-        check_param(
-            "support",
-            self.support,
-            (Excluded(0.5), Included(3.0)),
-            " (units of r_e)",
-        )?;
-        check_param("min_rcond", self.min_rcond, 0.0..1.0, "")?;
-        check_param("plane", self.plane, 0.0..=1.0, " (units of dr)")?;
-        Ok(())
+        check_fit_params(self.support, self.min_rcond, self.plane)
     }
 }

@@ -3,7 +3,7 @@
 use bcbench_core::{BoundaryTreatment, Capabilities, Discretisation, Error, Plugin, Setup};
 
 use crate::MdbcParams;
-use crate::interpolation::weights;
+use crate::interpolation::CorrectedSph;
 use bcbench_wall_sites::{MirrorSites, mirror_sites};
 
 /// The modified dynamic boundary condition of English et al. (2022). See the crate
@@ -35,6 +35,6 @@ impl BoundaryTreatment for Mdbc {
             min_rcond: self.params.min_rcond,
             plane: self.params.plane,
         };
-        mirror_sites(setup, &spec, weights)
+        mirror_sites(setup, &spec, &CorrectedSph)
     }
 }

@@ -3,15 +3,10 @@
 //! Shepard fallback, and the wall value as an affine expression of fluid unknowns. Each
 //! treatment keeps its own system.
 
-use bcbench_core::{Affine, CellList, NodeRef, Vec2};
+use std::ops::Bound::{Excluded, Included};
+
+use bcbench_core::{Affine, CellList, Error, NodeRef, Vec2, check_param};
 use nalgebra::{Matrix3, Vector3};
-
-/// A linear interpolation: `(cells, x, radius, min_rcond, near)` → the weights at `x` from
-/// the points of `cells` within `radius` (`near` is scratch space), Shepard weights below the
-/// reciprocal condition number `min_rcond`, `None` when no point lies inside the kernel.
-pub trait Interpolation: Fn(&CellList, Vec2, f64, f64, &mut Vec<usize>) -> Option<Weights> {}
-
-impl<F: Fn(&CellList, Vec2, f64, f64, &mut Vec<usize>) -> Option<Weights>> Interpolation for F {}
 
 /// The weights of the interpolated value at a point, over fluid particle indices.
 #[derive(Debug, Clone, PartialEq)]
@@ -43,6 +38,72 @@ impl Weights {
             constant,
         }
     }
+}
+
+/// What a linear interpolation makes of one neighbour: the method-specific part of
+/// [`interpolate`].
+pub trait Basis {
+    /// What is kept per neighbour.
+    type Row;
+    /// The kernel weight `W_f` (zero outside the kernel) and the row of the neighbour at
+    /// offset `d = (x_f − x)/R`.
+    fn row(&self, d: Vec2) -> (f64, Self::Row);
+    /// The neighbour's contribution to the 3 × 3 system.
+    fn moment(&self, w: f64, row: &Self::Row) -> Matrix3<f64>;
+    /// The neighbour's weight `c_f` given the first row `e₀ᵀ A⁻¹` of the inverse.
+    fn weight(&self, e0: &Vector3<f64>, w: f64, row: &Self::Row) -> f64;
+}
+
+/// The weights of the value at `x` from the points of `cells` within `radius` by `basis`:
+/// `c_f` from the system `A = Σ_f moment_f`, or the Shepard weights `W_f / Σ W` when `A`'s
+/// reciprocal condition number is below `min_rcond` ([`first_inverse_row`]). `None` when no
+/// point lies inside the kernel.
+pub fn interpolate<B: Basis>(
+    basis: &B,
+    cells: &CellList,
+    x: Vec2,
+    radius: f64,
+    min_rcond: f64,
+    near: &mut Vec<usize>,
+) -> Option<Weights> {
+    cells.within(x, radius, near);
+    let pts = cells.points();
+    let mut a = Matrix3::zeros();
+    let mut rows = Vec::with_capacity(near.len());
+    let mut sum = 0.0;
+    for &f in near.iter() {
+        let (w, row) = basis.row((pts[f] - x) / radius);
+        if w <= 0.0 {
+            continue;
+        }
+        a += basis.moment(w, &row);
+        sum += w;
+        rows.push((f, w, row));
+    }
+    if sum <= 0.0 {
+        return None;
+    }
+    let Some(e0) = first_inverse_row(&a, min_rcond) else {
+        return Some(Weights::shepard(rows.iter().map(|r| (r.0, r.1)), sum));
+    };
+    let terms = rows
+        .iter()
+        .map(|(f, w, row)| (*f, basis.weight(&e0, *w, row)))
+        .collect();
+    Some(Weights {
+        terms,
+        shepard: false,
+    })
+}
+
+/// Checks the parameters shared by the mirror-site treatments: the kernel radius `support`
+/// (units of `r_e`) in (0.5, 3], `min_rcond` in [0, 1) and the Neumann plane shift `plane`
+/// (units of `dr`) in [0, 1].
+pub fn check_fit_params(support: f64, min_rcond: f64, plane: f64) -> Result<(), Error> {
+    let support_range = (Excluded(0.5), Included(3.0));
+    check_param("support", support, support_range, " (units of r_e)")?;
+    check_param("min_rcond", min_rcond, 0.0..1.0, "")?;
+    check_param("plane", plane, 0.0..=1.0, " (units of dr)")
 }
 
 /// The Wendland C2 kernel `(1 − u)⁴ (1 + 4u)` at `u = r / R`, unnormalised (the

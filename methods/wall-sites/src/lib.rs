@@ -27,7 +27,7 @@ use bcbench_core::{
     Nearest, Particles, Problem, Setup, Vec2,
 };
 
-use crate::fit::Interpolation;
+use crate::fit::{Basis, interpolate};
 
 /// What the boundary data say at a foot point.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -238,15 +238,15 @@ pub struct MirrorSites {
     pub plane: f64,
 }
 
-/// The discretisation of a treatment that values every dummy site `x` by `interpolate` at
-/// its mirror point, with the boundary datum:
+/// The discretisation of a treatment that values every dummy site `x` by interpolation
+/// ([`interpolate`] with `basis`) at its mirror point, with the boundary datum:
 ///
 /// ```text
 /// p_x = p(x_s) + g · (x − x_s)     (Neumann: x_s the shifted mirror point, g the datum)
 /// p_x = 2 p̄ − p(x_m)               (Dirichlet: the foot is the midpoint of x and x_m)
 /// ```
 ///
-/// and probes the wall pressure by `interpolate` at the boundary sample points (none where
+/// and probes the wall pressure by the same interpolation at the boundary sample points (none where
 /// the fit falls back to Shepard weights or no fluid is in reach). Diagnostics: the sites,
 /// those with a vertex foot, the Shepard fallbacks, the probes without a fit and the kernel
 /// radius over `dr`.
@@ -256,7 +256,7 @@ pub struct MirrorSites {
 pub fn mirror_sites(
     setup: &Setup<'_>,
     spec: &MirrorSites,
-    interpolate: impl Interpolation,
+    basis: &impl Basis,
 ) -> Result<Discretisation, Error> {
     let problem = setup.problem;
     let particles = setup.particles;
@@ -265,8 +265,9 @@ pub fn mirror_sites(
     let plane = spec.plane * dr;
     let cells = CellList::new(&particles.positions, radius);
     let mut near = Vec::new();
-    let weights =
-        |x: Vec2, near: &mut Vec<usize>| interpolate(&cells, x, radius, spec.min_rcond, near);
+    let weights = |x: Vec2, near: &mut Vec<usize>| {
+        interpolate(basis, &cells, x, radius, spec.min_rcond, near)
+    };
     let mut disc = Discretisation::default();
     let (mut vertex_feet, mut shepard) = (0usize, 0usize);
 

@@ -7,7 +7,7 @@ use std::sync::Arc;
 use bcbench_core::testing::{Case, Quadratic, WallStudy, exp_sin, paper_shapes};
 use bcbench_core::{BoundaryPlugin, CellList, ConditionKind, SplitMix64, Vec2};
 
-use crate::fit::Interpolation;
+use crate::fit::{Basis, interpolate};
 
 /// The lattice of spacing `dr` on `[-8 dr, 8 dr]²`, keeping the nodes `keep` accepts.
 fn lattice(dr: f64, keep: impl Fn(Vec2) -> bool) -> Vec<Vec2> {
@@ -23,11 +23,11 @@ fn lattice(dr: f64, keep: impl Fn(Vec2) -> bool) -> Vec<Vec2> {
     v
 }
 
-/// Asserts that `weights` is exact for linear fields, and its weights sum to one, on
+/// Asserts that interpolation by `basis` is exact for linear fields, and its weights sum to one, on
 /// one-sided, corner and oblique neighbourhoods perturbed by up to `0.1 dr` (seeded by
 /// `seed`), at points inside, on and outside the point cloud.
 #[track_caller]
-pub fn assert_exact_for_linear_fields(weights: impl Interpolation, seed: u64, min_rcond: f64) {
+pub fn assert_exact_for_linear_fields(basis: &impl Basis, seed: u64, min_rcond: f64) {
     let mut rng = SplitMix64::new(seed);
     let dr = 0.1;
     let clouds: [Box<dyn Fn(Vec2) -> bool>; 3] = [
@@ -47,7 +47,7 @@ pub fn assert_exact_for_linear_fields(weights: impl Interpolation, seed: u64, mi
             Vec2::new(0.1, 0.1),
             Vec2::new(0.0, -0.05),
         ] {
-            let w = weights(&cells, at, 0.315, min_rcond, &mut near).unwrap();
+            let w = interpolate(basis, &cells, at, 0.315, min_rcond, &mut near).unwrap();
             assert!(!w.shepard);
             let (a, b, c) = (0.4, -1.3, 0.8);
             let f = |x: Vec2| a + b * x.x + c * x.y;
@@ -59,18 +59,36 @@ pub fn assert_exact_for_linear_fields(weights: impl Interpolation, seed: u64, mi
     }
 }
 
-/// Asserts that `weights` falls back to Shepard weights (summing to one) on collinear
+/// Asserts that interpolation by `basis` falls back to Shepard weights (summing to one) on collinear
 /// neighbours, and finds none far from every particle.
 #[track_caller]
-pub fn assert_collinear_falls_back(weights: impl Interpolation, min_rcond: f64) {
+pub fn assert_collinear_falls_back(basis: &impl Basis, min_rcond: f64) {
     let pts: Vec<Vec2> = (0..5).map(|i| Vec2::new(i as f64 * 0.1, 0.1)).collect();
     let cells = CellList::new(&pts, 0.5);
     let mut near = Vec::new();
-    let w = weights(&cells, Vec2::new(0.2, 0.0), 0.5, min_rcond, &mut near).unwrap();
+    let w = interpolate(
+        basis,
+        &cells,
+        Vec2::new(0.2, 0.0),
+        0.5,
+        min_rcond,
+        &mut near,
+    )
+    .unwrap();
     assert!(w.shepard);
     let total: f64 = w.terms.iter().map(|t| t.1).sum();
     assert!((total - 1.0).abs() < 1e-14);
-    assert!(weights(&cells, Vec2::new(5.0, 5.0), 0.5, min_rcond, &mut near).is_none());
+    assert!(
+        interpolate(
+            basis,
+            &cells,
+            Vec2::new(5.0, 5.0),
+            0.5,
+            min_rcond,
+            &mut near
+        )
+        .is_none()
+    );
 }
 
 /// A linear field: what an interpolation exact for linear fields, with the Neumann relation
