@@ -285,22 +285,6 @@ interior = "mps"
         dir
     }
 
-    /// The record without what may differ between machines: timings and provenance.
-    fn comparable(r: &RunRecord) -> String {
-        let mut r = r.clone();
-        r.setup_s = None;
-        r.solve_s = None;
-        for field in [
-            &mut r.host,
-            &mut r.slurm_job_id,
-            &mut r.slurm_array_job_id,
-            &mut r.slurm_array_task_id,
-        ] {
-            field.clear();
-        }
-        format!("{r:?}")
-    }
-
     fn shards(root: &Path, count: usize) -> (Manifest, Vec<PathBuf>) {
         let registry = test_registry();
         let m = Manifest::parse(Path::new("merge.toml"), MANIFEST, &registry).unwrap();
@@ -330,7 +314,7 @@ interior = "mps"
         let merged = read_log(&root.join("merged/runs.mcap")).unwrap();
         assert_eq!(merged.len(), single.len());
         for ((a, fa), (b, fb)) in merged.iter().zip(&single) {
-            assert_eq!(comparable(a), comparable(b));
+            assert_eq!(a.comparable(), b.comparable());
             assert_eq!(format!("{fa:?}"), format!("{fb:?}"));
         }
         // The orders span shards: the finer grids of each series have them.
@@ -362,7 +346,7 @@ interior = "mps"
         assert_eq!((stats.hits, stats.computed), (6, 0), "{:?}", stats.warnings);
         let merged = read_log(&root.join("merged/runs.mcap")).unwrap();
         for ((a, _), (b, _)) in merged.iter().zip(&single) {
-            assert_eq!(comparable(a), comparable(b));
+            assert_eq!(a.comparable(), b.comparable());
         }
         let _ = std::fs::remove_dir_all(&root);
     }

@@ -127,6 +127,26 @@ pub struct RunRecord {
 }
 }
 
+impl RunRecord {
+    /// The record as text without what may differ between machines and runs (the timings and
+    /// the provenance: host and Slurm ids): equal text, equal results. Debug prints the
+    /// shortest representation of a float that round-trips, so equal text means equal bits.
+    pub fn comparable(&self) -> String {
+        let mut r = self.clone();
+        r.setup_s = None;
+        r.solve_s = None;
+        for field in [
+            &mut r.host,
+            &mut r.slurm_job_id,
+            &mut r.slurm_array_job_id,
+            &mut r.slurm_array_task_id,
+        ] {
+            field.clear();
+        }
+        format!("{r:?}")
+    }
+}
+
 /// The point values of one successful run.
 ///
 /// Points are the fluid particles (kind `fluid`, or `band` when the treatment ties their value

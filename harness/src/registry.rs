@@ -10,7 +10,9 @@
 use std::collections::BTreeMap;
 use std::fmt;
 
-use bcbench_core::{BoundaryPlugin, BoundaryTreatment, InteriorPlugin, InteriorScheme, PluginInfo};
+use bcbench_core::{
+    BoundaryPlugin, BoundaryTreatment, InteriorPlugin, InteriorScheme, Plugin, PluginInfo,
+};
 
 /// Which plugin API a plugin implements.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash)]
@@ -197,6 +199,28 @@ fn build_interior<P: InteriorPlugin>(
     })
 }
 
+/// Adds `P` to the plugins of one kind, refusing a second plugin of the same name.
+fn insert<P: Plugin, T: ?Sized>(
+    map: &mut BTreeMap<&'static str, Entry<T>>,
+    kind: PluginKind,
+    build: Constructor<T>,
+) -> Result<(), RegistryError> {
+    let name = P::INFO.name;
+    if map.contains_key(name) {
+        return Err(RegistryError::Duplicate {
+            kind,
+            name: name.into(),
+        });
+    }
+    let entry = Entry {
+        info: P::INFO,
+        build,
+        valid_keys: keys_of::<P::Params>(),
+    };
+    map.insert(name, entry);
+    Ok(())
+}
+
 impl Registry {
     /// An empty registry whose code version is `version`: the hash of every source that can
     /// change a result. It keys the result cache and is written into every run log, so two
@@ -215,38 +239,20 @@ impl Registry {
 
     /// Registers a boundary treatment under `P::INFO.name`.
     pub fn add_boundary<P: BoundaryPlugin>(&mut self) -> Result<(), RegistryError> {
-        let name = P::INFO.name;
-        if self.boundary.contains_key(name) {
-            return Err(RegistryError::Duplicate {
-                kind: PluginKind::Boundary,
-                name: name.into(),
-            });
-        }
-        let entry = Entry {
-            info: P::INFO,
-            build: build_boundary::<P>,
-            valid_keys: keys_of::<P::Params>(),
-        };
-        self.boundary.insert(name, entry);
-        Ok(())
+        insert::<P, _>(
+            &mut self.boundary,
+            PluginKind::Boundary,
+            build_boundary::<P>,
+        )
     }
 
     /// Registers an interior scheme under `P::INFO.name`.
     pub fn add_interior<P: InteriorPlugin>(&mut self) -> Result<(), RegistryError> {
-        let name = P::INFO.name;
-        if self.interior.contains_key(name) {
-            return Err(RegistryError::Duplicate {
-                kind: PluginKind::Interior,
-                name: name.into(),
-            });
-        }
-        let entry = Entry {
-            info: P::INFO,
-            build: build_interior::<P>,
-            valid_keys: keys_of::<P::Params>(),
-        };
-        self.interior.insert(name, entry);
-        Ok(())
+        insert::<P, _>(
+            &mut self.interior,
+            PluginKind::Interior,
+            build_interior::<P>,
+        )
     }
 
     /// Every registered plugin, boundary treatments first, each kind in name order.
@@ -417,17 +423,11 @@ mod tests {
         }
     }
 
-    impl Plugin for Wall {
-        const INFO: PluginInfo = PluginInfo {
-            name: "wall",
-            summary: "test",
-            reference: "none",
-        };
-        type Params = ();
-        fn from_params(_: ()) -> Result<Self, Error> {
-            Ok(Self)
-        }
-    }
+    bcbench_core::validated_plugin!(Wall {
+        name: "wall",
+        summary: "test",
+        reference: "none",
+    });
 
     fn registry() -> Registry {
         let mut r = Registry::new("test");

@@ -59,6 +59,19 @@ pub struct SlurmFiles {
     pub logs: PathBuf,
 }
 
+impl SlurmFiles {
+    /// The files of the scripts under `OUT/slurm/` for the output directory `out`.
+    pub fn under(out: &Path) -> Self {
+        let dir = slurm_dir(out);
+        Self {
+            array: dir.join("array.sbatch"),
+            merge: dir.join("merge.sbatch"),
+            submit: dir.join("submit.sh"),
+            logs: dir.join("logs"),
+        }
+    }
+}
+
 /// `text` as one single-quoted shell word.
 pub fn shell_quote(text: &str) -> String {
     format!("'{}'", text.replace('\'', r"'\''"))
@@ -167,13 +180,7 @@ pub fn slurm_scripts(o: &SlurmOptions) -> SlurmScripts {
 /// Writes the scripts of `options` under `OUT/slurm/` (creating it and its `logs/`), each
 /// atomically and executable.
 pub fn write_slurm(o: &SlurmOptions) -> std::io::Result<SlurmFiles> {
-    let dir = slurm_dir(&o.out);
-    let files = SlurmFiles {
-        array: dir.join("array.sbatch"),
-        merge: dir.join("merge.sbatch"),
-        submit: dir.join("submit.sh"),
-        logs: dir.join("logs"),
-    };
+    let files = SlurmFiles::under(&o.out);
     std::fs::create_dir_all(&files.logs)?;
     let scripts = slurm_scripts(o);
     for (path, text) in [
@@ -276,13 +283,7 @@ mod tests {
     #[test]
     fn instructions_cover_submit_watch_and_resubmit() {
         let o = options();
-        let dir = slurm_dir(&o.out);
-        let files = SlurmFiles {
-            array: dir.join("array.sbatch"),
-            merge: dir.join("merge.sbatch"),
-            submit: dir.join("submit.sh"),
-            logs: dir.join("logs"),
-        };
+        let files = SlurmFiles::under(&o.out);
         let text = instructions(&o, &files);
         for needle in [
             "sbatch --parsable",

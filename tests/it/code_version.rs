@@ -41,6 +41,19 @@ fn tree(dir: &Path) {
     write(&dir.join("root/unused/src/lib.rs"), "pub fn h() {}\n");
 }
 
+/// The edits, one file each, that must each change the code version.
+const EDITS: [(&str, &str); 6] = [
+    ("elsewhere/plug/src/lib.rs", "pub fn f2() {}\n"),
+    ("elsewhere/plug/src/new.rs", "\n"),
+    (
+        "elsewhere/plug/Cargo.toml",
+        "[package]\nname = \"plug\"\n[dependencies]\ncore = { path = \"../../root/core\" }\n# edited\n",
+    ),
+    ("root/core/src/lib.rs", "pub fn g2() {}\n"),
+    ("root/src/main.rs", "fn main() { }\n"),
+    ("root/Cargo.lock", "# lock 2\n"),
+];
+
 #[test]
 fn a_plugin_source_change_changes_the_code_version() {
     let dir = scratch("code-version");
@@ -60,17 +73,7 @@ fn a_plugin_source_change_changes_the_code_version() {
 
     // A plugin outside the tree, its own dependency, the root and the lock file are.
     let mut seen = vec![v0];
-    for (file, text) in [
-        ("elsewhere/plug/src/lib.rs", "pub fn f2() {}\n"),
-        ("elsewhere/plug/src/new.rs", "\n"),
-        (
-            "elsewhere/plug/Cargo.toml",
-            "[package]\nname = \"plug\"\n[dependencies]\ncore = { path = \"../../root/core\" }\n# edited\n",
-        ),
-        ("root/core/src/lib.rs", "pub fn g2() {}\n"),
-        ("root/src/main.rs", "fn main() { }\n"),
-        ("root/Cargo.lock", "# lock 2\n"),
-    ] {
+    for (file, text) in EDITS {
         write(&dir.join(file), text);
         let v = sources::code_version(&root).unwrap();
         assert!(
@@ -83,17 +86,7 @@ fn a_plugin_source_change_changes_the_code_version() {
     // Moving the whole tree elsewhere keeps the version.
     let moved = scratch("code-version-moved");
     tree(&moved);
-    for (file, text) in [
-        ("elsewhere/plug/src/lib.rs", "pub fn f2() {}\n"),
-        ("elsewhere/plug/src/new.rs", "\n"),
-        (
-            "elsewhere/plug/Cargo.toml",
-            "[package]\nname = \"plug\"\n[dependencies]\ncore = { path = \"../../root/core\" }\n# edited\n",
-        ),
-        ("root/core/src/lib.rs", "pub fn g2() {}\n"),
-        ("root/src/main.rs", "fn main() { }\n"),
-        ("root/Cargo.lock", "# lock 2\n"),
-    ] {
+    for (file, text) in EDITS {
         write(&moved.join(file), text);
     }
     assert_eq!(

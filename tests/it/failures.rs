@@ -1,9 +1,7 @@
 //! A failing, panicking or unsupported case is recorded and the others still run; a
 //! treatment that declines a case (`Error::Unsupported`) is recorded as skipped.
 
-use bcbench_core::{
-    Affine, BoundaryTreatment, Discretisation, Error, NodeRef, Plugin, PluginInfo, Setup,
-};
+use bcbench_core::{Affine, BoundaryTreatment, Discretisation, Error, NodeRef, Setup};
 use bcbench_harness::{RunOptions, Status, run_cases};
 
 use crate::common::{box_manifest, manifest, methods, registry};
@@ -21,17 +19,11 @@ impl BoundaryTreatment for Broken {
     }
 }
 
-impl Plugin for Broken {
-    const INFO: PluginInfo = PluginInfo {
-        name: "broken",
-        summary: "test: inconsistent discretisation",
-        reference: "-",
-    };
-    type Params = ();
-    fn from_params(_: ()) -> Result<Self, Error> {
-        Ok(Self)
-    }
-}
+bcbench_core::validated_plugin!(Broken {
+    name: "broken",
+    summary: "test: inconsistent discretisation",
+    reference: "-",
+});
 
 /// Panics on the finer grid only.
 struct Panicky;
@@ -48,17 +40,11 @@ impl BoundaryTreatment for Panicky {
     }
 }
 
-impl Plugin for Panicky {
-    const INFO: PluginInfo = PluginInfo {
-        name: "panicky",
-        summary: "test: panics",
-        reference: "-",
-    };
-    type Params = ();
-    fn from_params(_: ()) -> Result<Self, Error> {
-        Ok(Self)
-    }
-}
+bcbench_core::validated_plugin!(Panicky {
+    name: "panicky",
+    summary: "test: panics",
+    reference: "-",
+});
 
 #[test]
 fn failing_cases_do_not_stop_the_others() {

@@ -27,6 +27,13 @@ fn vpm() -> String {
     methods(&[("vpm", "mps")])
 }
 
+/// Asserts that `err` starts at the first `needle` of `text` and contains every one of `parts`.
+#[track_caller]
+fn rejected_at(err: String, text: &str, needle: &str, parts: &[&str]) {
+    assert!(err.starts_with(&at(text, needle)), "{err}");
+    assert_has(&err, parts);
+}
+
 fn assert_has(err: &str, parts: &[&str]) {
     for p in parts {
         assert!(err.contains(p), "expected `{p}` in the error:\n{err}");
@@ -36,10 +43,10 @@ fn assert_has(err: &str, parts: &[&str]) {
 #[test]
 fn unknown_key_lists_the_valid_ones() {
     let text = box_manifest("[11]", "resolution = 3", &vpm());
-    let err = error(&text);
-    assert!(err.starts_with(&at(&text, "resolution")), "{err}");
-    assert_has(
-        &err,
+    rejected_at(
+        error(&text),
+        &text,
+        "resolution",
         &[
             "`particles.resolution`",
             "unknown key",
@@ -61,10 +68,10 @@ fn unknown_key_lists_the_valid_ones() {
 #[test]
 fn wrong_type_names_the_expected_one() {
     let text = box_manifest("[11]", "re_factor = true", &vpm());
-    let err = error(&text);
-    assert!(err.starts_with(&at(&text, "true")), "{err}");
-    assert_has(
-        &err,
+    rejected_at(
+        error(&text),
+        &text,
+        "true",
         &[
             "`particles.re_factor`",
             "expected a number",
@@ -73,10 +80,10 @@ fn wrong_type_names_the_expected_one() {
     );
 
     let text = box_manifest("[11, \"x\"]", "", &vpm());
-    let err = error(&text);
-    assert!(err.starts_with(&at(&text, "\"x\"")), "{err}");
-    assert_has(
-        &err,
+    rejected_at(
+        error(&text),
+        &text,
+        "\"x\"",
         &["`particles.n[1]`", "expected an integer", "found string"],
     );
 }
@@ -84,10 +91,10 @@ fn wrong_type_names_the_expected_one() {
 #[test]
 fn unknown_method_lists_the_registered_ones() {
     let text = box_manifest("[11]", "", &methods(&[("vpm", "mps"), ("lbrp", "mps")]));
-    let err = error(&text);
-    assert!(err.starts_with(&at(&text, "\"lbrp\"")), "{err}");
-    assert_has(
-        &err,
+    rejected_at(
+        error(&text),
+        &text,
+        "\"lbrp\"",
         &[
             "`method[1].boundary`",
             "no boundary plugin named `lbrp`",
@@ -104,10 +111,10 @@ fn unknown_method_lists_the_registered_ones() {
 #[test]
 fn too_few_nodes_is_rejected_where_written() {
     let text = box_manifest("[21, 2]", "", &vpm());
-    let err = error(&text);
-    assert!(err.starts_with(&at(&text, "2]")), "{err}");
-    assert_has(
-        &err,
+    rejected_at(
+        error(&text),
+        &text,
+        "2]",
         &["`particles.n[1]`", "n = 2 is too small", "at least 3"],
     );
 }
@@ -115,10 +122,10 @@ fn too_few_nodes_is_rejected_where_written() {
 #[test]
 fn resolutions_too_fine_to_lay_are_rejected_where_written() {
     let text = box_manifest("[21, 4000000000]", "", &vpm());
-    let err = error(&text);
-    assert!(err.starts_with(&at(&text, "4000000000")), "{err}");
-    assert_has(
-        &err,
+    rejected_at(
+        error(&text),
+        &text,
+        "4000000000",
         &[
             "`particles.n[1]`",
             "n = 4000000000",
@@ -142,9 +149,12 @@ fn resolutions_too_fine_to_lay_are_rejected_where_written() {
 #[test]
 fn negative_noise_and_noise_beyond_clearance() {
     let text = box_manifest("[11]", "noise = -0.1", &vpm());
-    let err = error(&text);
-    assert!(err.starts_with(&at(&text, "-0.1")), "{err}");
-    assert_has(&err, &["`particles.noise`", "must be >= 0", "-0.1"]);
+    rejected_at(
+        error(&text),
+        &text,
+        "-0.1",
+        &["`particles.noise`", "must be >= 0", "-0.1"],
+    );
 
     let text = box_manifest("[11]", "clearance = 0.4\nnoise = 0.4", &vpm());
     assert_has(
@@ -217,10 +227,10 @@ fn plugin_parameters_are_checked_against_the_plugin() {
         "",
         &format!("{head}boundary_params = {{ widht = 1.0 }}\n"),
     );
-    let err = tuned_error(&text);
-    assert!(err.starts_with(&at(&text, "widht")), "{err}");
-    assert_has(
-        &err,
+    rejected_at(
+        tuned_error(&text),
+        &text,
+        "widht",
         &[
             "`method[0].boundary_params.widht`",
             "unknown field",
@@ -234,10 +244,10 @@ fn plugin_parameters_are_checked_against_the_plugin() {
         "",
         &format!("{head}[method.boundary_params]\nlayers = \"two\"\n"),
     );
-    let err = tuned_error(&text);
-    assert!(err.starts_with(&at(&text, "\"two\"")), "{err}");
-    assert_has(
-        &err,
+    rejected_at(
+        tuned_error(&text),
+        &text,
+        "\"two\"",
         &[
             "`method[0].boundary_params.layers`",
             "invalid type",
@@ -250,10 +260,10 @@ fn plugin_parameters_are_checked_against_the_plugin() {
         "",
         &format!("{head}[method.boundary_params]\nwidth = -5.0\n"),
     );
-    let err = tuned_error(&text);
-    assert!(err.starts_with(&at(&text, "-5.0")), "{err}");
-    assert_has(
-        &err,
+    rejected_at(
+        tuned_error(&text),
+        &text,
+        "-5.0",
         &[
             "`method[0].boundary_params.width`",
             "rejected",
@@ -319,10 +329,10 @@ fn shapes_solutions_and_conditions() {
 fn solutions_singular_on_the_boundary_or_malformed_are_rejected_where_written() {
     let with = |s: &str| box_manifest("[11]", "", &vpm()).replace("\"taylor-green\"", s);
     let text = with("{ expression = \"1/x\" }");
-    let err = error(&text);
-    assert!(err.starts_with(&at(&text, "{ expression")), "{err}");
-    assert_has(
-        &err,
+    rejected_at(
+        error(&text),
+        &text,
+        "{ expression",
         &["`problem[0].solution`", "p = inf at (0, 0)", "piece 0"],
     );
     let err = error(&with("{ expression = \"ln(y)\" }"));

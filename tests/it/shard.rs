@@ -15,27 +15,10 @@ fn root() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).to_path_buf()
 }
 
-/// The record without what may differ between machines and runs: timings and provenance.
-fn comparable(r: &RunRecord) -> String {
-    let mut r = r.clone();
-    r.setup_s = None;
-    r.solve_s = None;
-    for field in [
-        &mut r.host,
-        &mut r.slurm_job_id,
-        &mut r.slurm_array_job_id,
-        &mut r.slurm_array_task_id,
-    ] {
-        field.clear();
-    }
-    // Debug prints the shortest representation that round-trips: equal text, equal bits.
-    format!("{r:?}")
-}
-
 fn assert_same_runs(merged: &[LoggedRun], single: &[LoggedRun]) {
     assert_eq!(merged.len(), single.len());
     for (k, ((a, fa), (b, fb))) in merged.iter().zip(single).enumerate() {
-        assert_eq!(comparable(a), comparable(b), "run {k}");
+        assert_eq!(a.comparable(), b.comparable(), "run {k}");
         assert_eq!(format!("{fa:?}"), format!("{fb:?}"), "fields of run {k}");
     }
 }
@@ -88,8 +71,11 @@ fn three_shards_of_polygon_mixed_merge_into_the_single_run() {
     let table = read_runs(&dir.join("merged/runs.parquet")).unwrap();
     let records: Vec<RunRecord> = single.iter().map(|r| r.0.clone()).collect();
     assert_eq!(
-        table.iter().map(comparable).collect::<Vec<_>>(),
-        records.iter().map(comparable).collect::<Vec<_>>()
+        table.iter().map(RunRecord::comparable).collect::<Vec<_>>(),
+        records
+            .iter()
+            .map(RunRecord::comparable)
+            .collect::<Vec<_>>()
     );
     let csv = std::fs::read_to_string(dir.join("merged/runs.csv")).unwrap();
     assert_eq!(csv.lines().count(), 49);

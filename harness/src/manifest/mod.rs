@@ -75,6 +75,29 @@ pub enum ManifestError {
     },
 }
 
+impl ManifestError {
+    /// The same error with the message of an [`ManifestError::Invalid`] rewritten by `f`
+    /// (file, line, column and key kept); any other error unchanged.
+    pub(crate) fn map_message(self, f: impl FnOnce(String) -> String) -> Self {
+        match self {
+            Self::Invalid {
+                file,
+                line,
+                column,
+                key,
+                message,
+            } => Self::Invalid {
+                file,
+                line,
+                column,
+                key,
+                message: f(message),
+            },
+            other => other,
+        }
+    }
+}
+
 fn key_prefix(key: &str) -> String {
     if key.is_empty() {
         String::new()
@@ -350,26 +373,14 @@ fn params_error(
         list(&keys)
     };
     match e {
-        BuildError::Deserialize(e) => match node.located(&e) {
-            // serde lists the fields itself for an unknown one; other errors get the list here.
-            ManifestError::Invalid {
-                file,
-                line,
-                column,
-                key,
-                message,
-            } if !message.contains("expected one of") => {
-                let message = format!("{message}; valid keys of `{name}`: {valid}");
-                ManifestError::Invalid {
-                    file,
-                    line,
-                    column,
-                    key,
-                    message,
-                }
+        // serde lists the fields itself for an unknown one; other errors get the list here.
+        BuildError::Deserialize(e) => node.located(&e).map_message(|message| {
+            if message.contains("expected one of") {
+                message
+            } else {
+                format!("{message}; valid keys of `{name}`: {valid}")
             }
-            other => other,
-        },
+        }),
         BuildError::Rejected(err) => {
             let key = match &err {
                 bcbench_core::Error::Parameter { name, .. } => Some(name.clone()),

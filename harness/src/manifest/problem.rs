@@ -78,22 +78,7 @@ fn shape(node: &Node<'_, '_>) -> Result<ShapeSpec, ManifestError> {
             "kind", "x0", "y0", "x1", "y1", "a", "b", "c", "vertices", "centre", "radius",
             "theta0", "theta1",
         ])
-        .map_err(|e| match e {
-            ManifestError::Invalid {
-                file,
-                line,
-                column,
-                key,
-                message,
-            } => ManifestError::Invalid {
-                file,
-                line,
-                column,
-                key,
-                message: format!("{message} (which apply depends on `kind`)"),
-            },
-            other => other,
-        })?
+        .map_err(|e| e.map_message(|m| format!("{m} (which apply depends on `kind`)")))?
         .require("kind", &format!("one of {kinds}"))?;
     let kind = kind_node.as_str("a string")?;
     let keys: &[&str] = match kind {

@@ -121,6 +121,7 @@ pub fn check_param(
 
 /// Implements [`Plugin`] for a struct `{ params: P }` whose parameters check themselves
 /// (`P::validate(&self) -> Result<(), Error>`): `from_params` validates, then keeps them.
+/// Without `(P)`, for a unit struct without parameters (`Params = ()`).
 ///
 /// ```
 /// # use bcbench_core::{BoundaryTreatment, Discretisation, Error, Setup};
@@ -152,7 +153,7 @@ pub fn check_param(
 /// ```
 #[macro_export]
 macro_rules! validated_plugin {
-    ($ty:ident($params:ty) {
+    ($ty:ident $(($params:ty))? {
         name: $name:expr,
         summary: $summary:expr,
         reference: $reference:expr $(,)?
@@ -163,14 +164,23 @@ macro_rules! validated_plugin {
                 summary: $summary,
                 reference: $reference,
             };
-            type Params = $params;
+            type Params = $crate::validated_plugin!(@params $($params)?);
 
-            fn from_params(params: $params) -> ::std::result::Result<Self, $crate::Error> {
-                params.validate()?;
-                Ok(Self { params })
+            fn from_params(params: Self::Params) -> ::std::result::Result<Self, $crate::Error> {
+                $crate::validated_plugin!(@build params $($params)?)
             }
         }
     };
+    (@params) => { () };
+    (@params $params:ty) => { $params };
+    (@build $p:ident) => {{
+        let () = $p;
+        Ok(Self)
+    }};
+    (@build $p:ident $params:ty) => {{
+        $p.validate()?;
+        Ok(Self { params: $p })
+    }};
 }
 
 /// A plugin the registry can build from manifest parameters: a [`BoundaryTreatment`] (then
