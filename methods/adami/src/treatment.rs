@@ -1,12 +1,12 @@
 //! Dummy particles with Adami's pressure: a kernel average of extrapolated fluid pressures.
 
 use bcbench_core::{
-    Affine, BoundaryTreatment, Capabilities, CellList, Discretisation, Error, Ghost, NodeRef,
-    Particles, Plugin, Setup, Vec2,
+    Affine, BoundaryTreatment, Capabilities, CellList, Discretisation, Error, Ghost, Plugin, Setup,
+    Vec2,
 };
 
 use crate::AdamiParams;
-use bcbench_wall_sites::fit::wendland;
+use bcbench_wall_sites::fit::shepard;
 use bcbench_wall_sites::{Datum, dummy_sites, probes, site_datum};
 
 /// The dummy-particle wall of Adami, Hu & Adams (2012). See the crate documentation.
@@ -22,36 +22,24 @@ bcbench_core::validated_plugin!(Adami(AdamiParams) {
 });
 
 /// The kernel average of the fluid pressures around `x`, each extrapolated to `x` with
-/// `gradient` (Eq. 27 with `∇p` for the momentum term), as an affine function of the fluid
-/// unknowns. `None` when no fluid particle lies inside the kernel.
-pub(crate) fn extrapolated_average(
+/// `gradient` (Eq. 27 with `∇p` for the momentum term): the Shepard weights `c_f = W_f / Σ W`
+/// and the constant `Σ_f c_f g · (x − x_f)`, as an affine function of the fluid unknowns.
+/// `None` when no fluid particle lies inside the kernel.
+fn extrapolated_average(
     cells: &CellList,
-    particles: &Particles,
     x: Vec2,
     gradient: Vec2,
     radius: f64,
     near: &mut Vec<usize>,
 ) -> Option<Affine> {
-    cells.within(x, radius, near);
-    let mut sum = 0.0;
-    let mut value = Affine::default();
-    for &f in near.iter() {
-        let xf = particles.positions[f];
-        let w = wendland((x - xf).norm() / radius);
-        if w > 0.0 {
-            sum += w;
-            value.terms.push((NodeRef::Fluid(f), w));
-            value.constant += w * gradient.dot(&(x - xf));
-        }
-    }
-    if sum <= 0.0 {
-        return None;
-    }
-    for t in &mut value.terms {
-        t.1 /= sum;
-    }
-    value.constant /= sum;
-    Some(value)
+    let w = shepard(cells, x, radius, near)?;
+    let pts = cells.points();
+    let constant = w
+        .terms
+        .iter()
+        .map(|&(f, c)| c * gradient.dot(&(x - pts[f])))
+        .sum();
+    Some(w.affine(1.0, constant))
 }
 
 impl BoundaryTreatment for Adami {
@@ -79,17 +67,17 @@ impl BoundaryTreatment for Adami {
                     dirichlet += 1;
                     Affine::constant(value)
                 }
-                Datum::Neumann { gradient } => {
-                    extrapolated_average(&cells, particles, x, gradient, radius, &mut near)
-                        .ok_or_else(|| Error::Unsupported {
-                            treatment: Self::INFO.name.into(),
-                            message: format!(
-                                "dummy at ({:.6}, {:.6}) has no fluid particle within the \
+                Datum::Neumann { gradient } => extrapolated_average(
+                    &cells, x, gradient, radius, &mut near,
+                )
+                .ok_or_else(|| Error::Unsupported {
+                    treatment: Self::INFO.name.into(),
+                    message: format!(
+                        "dummy at ({:.6}, {:.6}) has no fluid particle within the \
                                  kernel radius {radius:.4e}",
-                                x.x, x.y
-                            ),
-                        })?
-                }
+                        x.x, x.y
+                    ),
+                })?,
             };
             disc.ghosts.push(Ghost {
                 position: x,
@@ -102,7 +90,7 @@ impl BoundaryTreatment for Adami {
         // boundary point with no fluid in reach (a sharp corner on a coarse lattice) has no
         // pressure to report.
         (disc.probes, _) = probes(problem, dr, |b, gradient| {
-            extrapolated_average(&cells, particles, b.position, gradient, radius, &mut near)
+            extrapolated_average(&cells, b.position, gradient, radius, &mut near)
         });
         disc.diagnostics = vec![
             ("dummies".into(), disc.ghosts.len() as f64),

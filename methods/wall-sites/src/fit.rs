@@ -96,6 +96,20 @@ pub fn interpolate<B: Basis>(
     })
 }
 
+/// The Shepard weights `W_f / Σ W` (Wendland kernel of radius `radius`) of the points of
+/// `cells` around `x`; `None` when no point lies inside the kernel.
+pub fn shepard(cells: &CellList, x: Vec2, radius: f64, near: &mut Vec<usize>) -> Option<Weights> {
+    cells.within(x, radius, near);
+    let pts = cells.points();
+    let kernel: Vec<(usize, f64)> = near
+        .iter()
+        .map(|&f| (f, wendland((pts[f] - x).norm() / radius)))
+        .filter(|&(_, w)| w > 0.0)
+        .collect();
+    let sum: f64 = kernel.iter().map(|k| k.1).sum();
+    (sum > 0.0).then(|| Weights::shepard(kernel.into_iter(), sum))
+}
+
 /// Checks the parameters shared by the mirror-site treatments: the kernel radius `support`
 /// (units of `r_e`) in (0.5, 3], `min_rcond` in [0, 1) and the Neumann plane shift `plane`
 /// (units of `dr`) in [0, 1].
