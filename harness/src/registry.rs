@@ -177,26 +177,29 @@ where
     Ok((params, resolved))
 }
 
-fn build_boundary<P: BoundaryPlugin>(
+/// Parses and resolves the parameters of `P`, then builds it and boxes it by `boxed`.
+fn build_plugin<P: Plugin, T: ?Sized>(
     input: ParamsInput<'_>,
-) -> Result<Built<dyn BoundaryTreatment>, BuildError> {
+    boxed: fn(P) -> Box<T>,
+) -> Result<Built<T>, BuildError> {
     let (params, resolved) = params_from::<P::Params>(input)?;
     let plugin = P::from_params(params).map_err(BuildError::Rejected)?;
     Ok(Built {
-        plugin: Box::new(plugin),
+        plugin: boxed(plugin),
         params: resolved,
     })
+}
+
+fn build_boundary<P: BoundaryPlugin>(
+    input: ParamsInput<'_>,
+) -> Result<Built<dyn BoundaryTreatment>, BuildError> {
+    build_plugin::<P, _>(input, |p| Box::new(p))
 }
 
 fn build_interior<P: InteriorPlugin>(
     input: ParamsInput<'_>,
 ) -> Result<Built<dyn InteriorScheme>, BuildError> {
-    let (params, resolved) = params_from::<P::Params>(input)?;
-    let plugin = P::from_params(params).map_err(BuildError::Rejected)?;
-    Ok(Built {
-        plugin: Box::new(plugin),
-        params: resolved,
-    })
+    build_plugin::<P, _>(input, |p| Box::new(p))
 }
 
 /// Adds `P` to the plugins of one kind, refusing a second plugin of the same name.
@@ -322,12 +325,7 @@ impl Registry {
         name: &str,
         params: &toml::Table,
     ) -> Result<Built<dyn BoundaryTreatment>, RegistryError> {
-        let entry = self
-            .boundary
-            .get(name)
-            .ok_or_else(|| self.unknown(PluginKind::Boundary, name))?;
-        (entry.build)(ParamsInput::Table(params))
-            .map_err(|e| self.convert(PluginKind::Boundary, name, e))
+        self.build(&self.boundary, PluginKind::Boundary, name, params)
     }
 
     /// Builds the interior scheme `name` from `params` (an empty table means defaults).
@@ -336,12 +334,19 @@ impl Registry {
         name: &str,
         params: &toml::Table,
     ) -> Result<Built<dyn InteriorScheme>, RegistryError> {
-        let entry = self
-            .interior
-            .get(name)
-            .ok_or_else(|| self.unknown(PluginKind::Interior, name))?;
-        (entry.build)(ParamsInput::Table(params))
-            .map_err(|e| self.convert(PluginKind::Interior, name, e))
+        self.build(&self.interior, PluginKind::Interior, name, params)
+    }
+
+    /// Builds the plugin `name` of one kind from `params`.
+    fn build<T: ?Sized>(
+        &self,
+        map: &BTreeMap<&'static str, Entry<T>>,
+        kind: PluginKind,
+        name: &str,
+        params: &toml::Table,
+    ) -> Result<Built<T>, RegistryError> {
+        let entry = map.get(name).ok_or_else(|| self.unknown(kind, name))?;
+        (entry.build)(ParamsInput::Table(params)).map_err(|e| self.convert(kind, name, e))
     }
 
     /// Checks manifest parameters whose errors carry spans; the plugin must be registered.

@@ -303,6 +303,15 @@ mod tests {
         dir
     }
 
+    /// The test registry, its cases, and an empty store in the scratch directory `name`.
+    fn fixture(name: &str) -> (Registry, Vec<Case>, PathBuf, Store) {
+        let registry = crate::test_registry();
+        let cases = cases(&registry);
+        let dir = scratch(name);
+        let store = Store::new(&dir);
+        (registry, cases, dir, store)
+    }
+
     fn cases(registry: &Registry) -> Vec<Case> {
         let text = r#"
 [experiment]
@@ -353,10 +362,7 @@ interior = "mps"
 
     #[test]
     fn second_run_hits_and_matches_first() {
-        let registry = crate::test_registry();
-        let cases = cases(&registry);
-        let dir = scratch("hits");
-        let store = Store::new(&dir);
+        let (registry, cases, dir, store) = fixture("hits");
         let options = RunOptions {
             keep_fields: true,
             progress: None,
@@ -416,10 +422,7 @@ interior = "mps"
 
     #[test]
     fn no_single_byte_flip_of_an_entry_is_served() {
-        let registry = crate::test_registry();
-        let cases = cases(&registry);
-        let dir = scratch("flip");
-        let store = Store::new(&dir);
+        let (registry, cases, dir, store) = fixture("flip");
         let options = RunOptions::default();
         let (first, _) = run_cached(&cases[..1], &registry, Some(&store), &options);
         let key = Store::key(&cases[0], &registry).unwrap();
@@ -450,10 +453,7 @@ interior = "mps"
 
     #[test]
     fn an_entry_with_a_wrong_content_hash_is_not_served() {
-        let registry = crate::test_registry();
-        let cases = cases(&registry);
-        let dir = scratch("digest");
-        let store = Store::new(&dir);
+        let (registry, cases, dir, store) = fixture("digest");
         let (runs, _) = run_cached(&cases[..1], &registry, Some(&store), &RunOptions::default());
         let key = Store::key(&cases[0], &registry).unwrap();
         // A well-formed entry (valid CRCs) whose record is not the one its hash names.
@@ -478,10 +478,7 @@ interior = "mps"
 
     #[test]
     fn corrupt_entry_is_recomputed_with_a_warning() {
-        let registry = crate::test_registry();
-        let cases = cases(&registry);
-        let dir = scratch("corrupt");
-        let store = Store::new(&dir);
+        let (registry, cases, dir, store) = fixture("corrupt");
         let key = Store::key(&cases[0], &registry).unwrap();
         write_atomic(&store.path(&key), b"not an mcap file").unwrap();
         let options = RunOptions::default();

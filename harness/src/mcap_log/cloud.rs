@@ -164,12 +164,7 @@ pub(super) fn decode_cloud(
             probes.p_num.push(p);
             probes.p_exact.push(e);
         } else {
-            out.x.push(x);
-            out.y.push(y);
-            out.kind.push(kind.clone());
-            out.p_num.push(p);
-            out.p_exact.push(e);
-            out.error.push(p - e);
+            out.push(x, y, kind, p, e);
         }
     }
     out.probes = probes;

@@ -194,6 +194,15 @@ mod tests {
         })
     }
 
+    fn arc_piece(centre: Vec2, radius: f64, start: f64, sweep: f64) -> Piece {
+        Piece::Arc(Arc {
+            centre,
+            radius,
+            start,
+            sweep,
+        })
+    }
+
     fn chain(points: &[(f64, f64)]) -> Vec<Piece> {
         (0..points.len())
             .map(|i| seg(points[i], points[(i + 1) % points.len()]))
@@ -211,12 +220,7 @@ mod tests {
             check_chain(&one),
             Err(GeometryError::TooFewPieces { needed: 2, got: 1 })
         );
-        let disc = [Piece::Arc(Arc {
-            centre: Vec2::zeros(),
-            radius: 1.0,
-            start: 0.0,
-            sweep: TAU,
-        })];
+        let disc = [arc_piece(Vec2::zeros(), 1.0, 0.0, TAU)];
         assert!(check_chain(&disc).is_ok());
     }
 
@@ -232,12 +236,7 @@ mod tests {
                 ..
             })
         ));
-        let open = [Piece::Arc(Arc {
-            centre: Vec2::zeros(),
-            radius: 1.0,
-            start: 0.0,
-            sweep: 6.0,
-        })];
+        let open = [arc_piece(Vec2::zeros(), 1.0, 0.0, 6.0)];
         assert!(matches!(
             check_chain(&open),
             Err(GeometryError::NotClosed { piece: 0, .. })
@@ -255,12 +254,7 @@ mod tests {
             Err(GeometryError::Degenerate { piece: 1, .. })
         ));
         for (radius, sweep) in [(0.0, 1.0), (-1.0, 1.0), (1.0, 0.0), (1.0, 7.0)] {
-            let a = Piece::Arc(Arc {
-                centre: Vec2::zeros(),
-                radius,
-                start: 0.0,
-                sweep,
-            });
+            let a = arc_piece(Vec2::zeros(), radius, 0.0, sweep);
             let p = vec![a, seg((0.0, 0.0), (1.0, 0.0))];
             assert!(matches!(
                 check_chain(&p),
@@ -301,14 +295,7 @@ mod tests {
 
     #[test]
     fn adjacent_pieces_crossing_away_from_their_vertex_are_rejected() {
-        let arc = |centre: Vec2, radius, sweep| {
-            Piece::Arc(Arc {
-                centre,
-                radius,
-                start: 0.0,
-                sweep,
-            })
-        };
+        let arc = |centre: Vec2, radius, sweep| arc_piece(centre, radius, 0.0, sweep);
         // A three-quarter disc closed by a chord: valid.
         let a = arc(Vec2::zeros(), 1.0, 1.5 * PI);
         assert!(check_chain(&[seg((0.0, -1.0), (1.0, 0.0)), a]).is_ok());
@@ -329,18 +316,8 @@ mod tests {
     #[test]
     fn tangent_junctions_are_accepted() {
         // A stadium: two segments joined by half circles, all junctions smooth.
-        let top = Piece::Arc(Arc {
-            centre: Vec2::new(2.0, 0.0),
-            radius: 1.0,
-            start: -FRAC_PI_2,
-            sweep: PI,
-        });
-        let bottom = Piece::Arc(Arc {
-            centre: Vec2::zeros(),
-            radius: 1.0,
-            start: FRAC_PI_2,
-            sweep: PI,
-        });
+        let top = arc_piece(Vec2::new(2.0, 0.0), 1.0, -FRAC_PI_2, PI);
+        let bottom = arc_piece(Vec2::zeros(), 1.0, FRAC_PI_2, PI);
         let p = vec![
             seg((0.0, -1.0), (2.0, -1.0)),
             top,
@@ -349,14 +326,7 @@ mod tests {
         ];
         assert!(check_chain(&p).is_ok());
         // Two half circles of one circle.
-        let c = |start| {
-            Piece::Arc(Arc {
-                centre: Vec2::zeros(),
-                radius: 1.0,
-                start,
-                sweep: PI,
-            })
-        };
+        let c = |start| arc_piece(Vec2::zeros(), 1.0, start, PI);
         assert!(check_chain(&[c(0.0), c(PI)]).is_ok());
     }
 
@@ -380,12 +350,7 @@ mod tests {
         let floor = |k: f64| {
             let radius = (0.25 + (1.0 - k) * (1.0 - k)).sqrt();
             let alpha = (1.0 - k).atan2(0.5);
-            Piece::Arc(Arc {
-                centre: Vec2::new(1.5, k),
-                radius,
-                start: alpha,
-                sweep: -(PI + 2.0 * alpha),
-            })
+            arc_piece(Vec2::new(1.5, k), radius, alpha, -(PI + 2.0 * alpha))
         };
         let mut q = p.clone();
         q[4] = floor(0.7);
@@ -409,12 +374,7 @@ mod tests {
         // The bottom edge runs right to (0, 0); the arc leaves tangentially back to the left
         // (a quarter of the circle about (0, 1)): the pieces touch only at the vertex, with
         // interior angle 0.
-        let a = Piece::Arc(Arc {
-            centre: Vec2::new(0.0, 1.0),
-            radius: 1.0,
-            start: -FRAC_PI_2,
-            sweep: -FRAC_PI_2,
-        });
+        let a = arc_piece(Vec2::new(0.0, 1.0), 1.0, -FRAC_PI_2, -FRAC_PI_2);
         let p = [
             seg((-1.0, 0.0), (0.0, 0.0)),
             a,
@@ -445,12 +405,7 @@ mod tests {
             let k: f64 = (1.25 - gap * gap) / (2.0 - 2.0 * gap);
             let radius = (0.25 + (1.0 - k) * (1.0 - k)).sqrt();
             let alpha = (1.0 - k).atan2(0.5);
-            p[4] = Piece::Arc(Arc {
-                centre: Vec2::new(1.5, k),
-                radius,
-                start: alpha,
-                sweep: -(PI + 2.0 * alpha),
-            });
+            p[4] = arc_piece(Vec2::new(1.5, k), radius, alpha, -(PI + 2.0 * alpha));
             assert_eq!(check_chain(&p).is_ok(), ok, "gap {gap}");
         }
     }

@@ -6,6 +6,31 @@ use crate::stats::mean;
 use crate::tables::{PAPER_METHODS, Reference};
 use crate::{RunRecord, series};
 
+/// The finding of one order claim: reproduced when every `(ours, paper)` pair of orders
+/// agrees ([`order_outcome`]), otherwise with `reason()` as the explanation.
+fn order_finding(
+    source: &str,
+    claim: String,
+    paper: String,
+    ours: String,
+    pairs: &[(f64, f64)],
+    reason: impl FnOnce() -> String,
+) -> Finding {
+    let outcome = order_outcome(pairs);
+    Finding {
+        source: source.into(),
+        claim,
+        paper,
+        ours,
+        reason: if outcome == Outcome::Reproduced {
+            String::new()
+        } else {
+            reason()
+        },
+        outcome,
+    }
+}
+
 /// The convergence series of one method pair: grids, local orders, means and global orders.
 pub(crate) struct Orders {
     /// Method label.
@@ -142,24 +167,19 @@ pub(crate) fn section31_findings(conv: &[RunRecord], reference: &Reference) -> V
     match Orders::of(conv, "lrbp", "ls") {
         Some(o) => {
             let last = o.local_l2.last().copied().unwrap_or(f64::NAN);
-            let outcome = order_outcome(&[(last, 2.6)]);
-            out.push(Finding {
-                source: source.into(),
+            out.push(order_finding(
+                source,
                 claim,
-                paper: "≈ 3, settling at 2.6".into(),
-                ours: format!(
+                "≈ 3, settling at 2.6".into(),
+                format!(
                     "local L2 orders {}–{}, {} on the finest pair",
                     f2(Orders::range(&o.local_l2).0),
                     f2(Orders::range(&o.local_l2).1),
                     f2(last)
                 ),
-                reason: if outcome == Outcome::Reproduced {
-                    String::new()
-                } else {
-                    lrbp_order_reason(&o, reference)
-                },
-                outcome,
-            });
+                &[(last, 2.6)],
+                || lrbp_order_reason(&o, reference),
+            ));
         }
         None => out.push(Finding::missing(source, &claim, "≈ 2.6".into())),
     }
@@ -167,19 +187,14 @@ pub(crate) fn section31_findings(conv: &[RunRecord], reference: &Reference) -> V
     let claim = format!("MPS-LRBP order \"{}\"", text("mps_lrbp_order_text"));
     match Orders::of(conv, "lrbp", "mps") {
         Some(o) => {
-            let outcome = order_outcome(&[(o.global_l2, 2.5)]);
-            out.push(Finding {
-                source: source.into(),
+            out.push(order_finding(
+                source,
                 claim,
-                paper: "≈ 2.5".into(),
-                ours: format!("global L2 order {}", f2(o.global_l2)),
-                reason: if outcome == Outcome::Reproduced {
-                    String::new()
-                } else {
-                    lrbp_order_reason(&o, reference)
-                },
-                outcome,
-            });
+                "≈ 2.5".into(),
+                format!("global L2 order {}", f2(o.global_l2)),
+                &[(o.global_l2, 2.5)],
+                || lrbp_order_reason(&o, reference),
+            ));
             let (plo, phi) = paper_order_range(reference, "mps_lrbp");
             let (lo, hi) = Orders::range(&o.local_l2);
             let steady = hi - lo < 1.0;
@@ -216,23 +231,18 @@ pub(crate) fn section31_findings(conv: &[RunRecord], reference: &Reference) -> V
     match Orders::of(conv, "vpm", "mps") {
         Some(o) => {
             let last = o.local_l2.last().copied().unwrap_or(f64::NAN);
-            let outcome = order_outcome(&[(last, 1.0), (o.global_l2, 1.0)]);
-            out.push(Finding {
-                source: source.into(),
+            out.push(order_finding(
+                source,
                 claim,
-                paper: "→ 1".into(),
-                ours: format!(
+                "→ 1".into(),
+                format!(
                     "{} on the finest pair, global {}",
                     f2(last),
                     f2(o.global_l2)
                 ),
-                reason: if outcome == Outcome::Reproduced {
-                    String::new()
-                } else {
-                    "Our VPM reading may close the wall layers differently.".into()
-                },
-                outcome,
-            });
+                &[(last, 1.0), (o.global_l2, 1.0)],
+                || "Our VPM reading may close the wall layers differently.".into(),
+            ));
         }
         None => out.push(Finding::missing(source, &claim, "≈ 1".into())),
     }
@@ -299,19 +309,14 @@ pub(crate) fn conclusion_findings(conv: &[RunRecord], reference: &Reference) -> 
     );
     match Orders::of(conv, "vpm", "mps") {
         Some(o) => {
-            let outcome = order_outcome(&[(o.global_l2, 1.0)]);
-            out.push(Finding {
-                source: source.into(),
+            out.push(order_finding(
+                source,
                 claim,
-                paper: "1".into(),
-                ours: format!("global L2 order {}", f2(o.global_l2)),
-                reason: if outcome == Outcome::Reproduced {
-                    String::new()
-                } else {
-                    "Our VPM reading may close the wall layers differently.".into()
-                },
-                outcome,
-            });
+                "1".into(),
+                format!("global L2 order {}", f2(o.global_l2)),
+                &[(o.global_l2, 1.0)],
+                || "Our VPM reading may close the wall layers differently.".into(),
+            ));
         }
         None => out.push(Finding::missing(source, &claim, "1".into())),
     }
