@@ -23,8 +23,9 @@ pub use case::{
     Case, MethodSpec, ParticleSpec, ProblemSpec, Resolution, ShapeSpec, SolutionSpec, digest,
 };
 pub use check::{
-    Bands, Battery, CheckKind, CheckResult, Counts, Judgement, Pair, ReportFormat, Scorecard,
-    Verdict, all_pairs, case_count, check_command, run_checks, validate_pair,
+    Bands, Battery, CheckKind, CheckResult, Counts, Declared, Judgement, KnownLimitation, Pair,
+    ReportFormat, Scorecard, Verdict, all_pairs, case_count, check_command, run_checks,
+    validate_pair,
 };
 pub use convergence::{Series, fill_orders, series};
 pub use error::Error;

@@ -12,6 +12,8 @@ use std::fmt;
 
 use bcbench_core::{BoundaryPlugin, BoundaryTreatment, InteriorPlugin, InteriorScheme, PluginInfo};
 
+use crate::check::{CheckKind, Declared, KnownLimitation, Pair};
+
 /// Which plugin API a plugin implements.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash)]
 pub enum PluginKind {
@@ -127,6 +129,7 @@ struct Entry<T: ?Sized> {
     info: PluginInfo,
     build: Constructor<T>,
     valid_keys: Vec<String>,
+    limitations: &'static [KnownLimitation],
 }
 
 /// Registered plugins, by kind and name (iteration in name order), and the code version that
@@ -215,6 +218,14 @@ impl Registry {
 
     /// Registers a boundary treatment under `P::INFO.name`.
     pub fn add_boundary<P: BoundaryPlugin>(&mut self) -> Result<(), RegistryError> {
+        self.add_boundary_with::<P>(&[])
+    }
+
+    /// Registers a boundary treatment with the known limitations its manifest declares.
+    pub fn add_boundary_with<P: BoundaryPlugin>(
+        &mut self,
+        limitations: &'static [KnownLimitation],
+    ) -> Result<(), RegistryError> {
         let name = P::INFO.name;
         if self.boundary.contains_key(name) {
             return Err(RegistryError::Duplicate {
@@ -226,6 +237,7 @@ impl Registry {
             info: P::INFO,
             build: build_boundary::<P>,
             valid_keys: keys_of::<P::Params>(),
+            limitations,
         };
         self.boundary.insert(name, entry);
         Ok(())
@@ -233,6 +245,14 @@ impl Registry {
 
     /// Registers an interior scheme under `P::INFO.name`.
     pub fn add_interior<P: InteriorPlugin>(&mut self) -> Result<(), RegistryError> {
+        self.add_interior_with::<P>(&[])
+    }
+
+    /// Registers an interior scheme with the known limitations its manifest declares.
+    pub fn add_interior_with<P: InteriorPlugin>(
+        &mut self,
+        limitations: &'static [KnownLimitation],
+    ) -> Result<(), RegistryError> {
         let name = P::INFO.name;
         if self.interior.contains_key(name) {
             return Err(RegistryError::Duplicate {
@@ -244,6 +264,7 @@ impl Registry {
             info: P::INFO,
             build: build_interior::<P>,
             valid_keys: keys_of::<P::Params>(),
+            limitations,
         };
         self.interior.insert(name, entry);
         Ok(())
@@ -260,6 +281,39 @@ impl Registry {
             .values()
             .map(|e| (PluginKind::Interior, e.info));
         b.chain(i).collect()
+    }
+
+    /// The known limitations a plugin declares (empty when it declares none or is not
+    /// registered).
+    pub fn limitations(&self, kind: PluginKind, name: &str) -> &'static [KnownLimitation] {
+        match kind {
+            PluginKind::Boundary => self.boundary.get(name).map_or(&[], |e| e.limitations),
+            PluginKind::Interior => self.interior.get(name).map_or(&[], |e| e.limitations),
+        }
+    }
+
+    /// The first declaration, by the treatment and then by the scheme of `pair`, that covers
+    /// `check` on the problem `(shape, solution, bc)`.
+    pub fn known_limitation<'a>(
+        &self,
+        pair: &'a Pair,
+        check: CheckKind,
+        problem: (&str, &str, &str),
+    ) -> Option<Declared<'a>> {
+        [
+            (PluginKind::Boundary, &pair.boundary),
+            (PluginKind::Interior, &pair.interior),
+        ]
+        .into_iter()
+        .find_map(|(kind, name)| {
+            self.limitations(kind, name)
+                .iter()
+                .find(|l| l.covers(kind, pair, check, problem))
+                .map(|limitation| Declared {
+                    plugin: name.as_str(),
+                    limitation,
+                })
+        })
     }
 
     /// Registered names of one kind, in order.

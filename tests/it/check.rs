@@ -214,3 +214,62 @@ fn the_command_rejects_bad_pairs_before_running() {
         assert!(!out.status.success(), "{args:?}");
     }
 }
+
+/// Every known limitation the built-in plugins declare names registered partners, and the
+/// documented ones are there: the lookup finds them by pair, check and problem.
+#[test]
+fn declared_limitations_name_registered_partners() {
+    use bcbench_harness::PluginKind;
+    let registry = registry();
+    for kind in [PluginKind::Boundary, PluginKind::Interior] {
+        let other = match kind {
+            PluginKind::Boundary => PluginKind::Interior,
+            PluginKind::Interior => PluginKind::Boundary,
+        };
+        for name in registry.names(kind) {
+            for l in registry.limitations(kind, &name) {
+                assert!(
+                    !l.reason.is_empty() && !l.numbers.is_empty(),
+                    "{name}: {l:?}"
+                );
+                assert!(
+                    l.check != CheckKind::Patch,
+                    "{name}: the patch test is a grade"
+                );
+                for p in l.partners {
+                    assert!(registry.contains(other, p), "{name} names `{p}`");
+                }
+            }
+        }
+    }
+    let problem = ("box", "taylor-green", "neumann");
+    let pair = Pair::new("mirror", "ls");
+    let found = registry
+        .known_limitation(&pair, CheckKind::Robustness, problem)
+        .expect("mirror declares its least-squares robustness");
+    assert_eq!(found.plugin, "mirror");
+    let mps = Pair::new("mirror", "mps");
+    assert!(
+        registry
+            .known_limitation(&mps, CheckKind::Robustness, problem)
+            .is_none()
+    );
+    let sph = Pair::new("mirror", "sph");
+    let found = registry
+        .known_limitation(
+            &sph,
+            CheckKind::Convergence,
+            ("triangle", "exp-sin", "dirichlet"),
+        )
+        .expect("mirror declares its first-row error with sph");
+    assert_eq!(found.plugin, "mirror");
+    assert!(
+        registry
+            .known_limitation(
+                &Pair::new("lrbp", "sph"),
+                CheckKind::Convergence,
+                ("box", "exp-sin", "neumann")
+            )
+            .is_none()
+    );
+}

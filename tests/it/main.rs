@@ -11,4 +11,5 @@ mod failures;
 mod faults;
 mod fuzz;
 mod manifest_errors;
+mod pair_orders;
 mod shard;

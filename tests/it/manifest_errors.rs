@@ -97,8 +97,11 @@ fn unknown_method_lists_the_registered_ones() {
         ],
     );
 
-    let text = box_manifest("[11]", "", &methods(&[("vpm", "sph")]));
-    assert_has(&error(&text), &["`method[0].interior`", "`ls`", "`mps`"]);
+    let text = box_manifest("[11]", "", &methods(&[("vpm", "fem")]));
+    assert_has(
+        &error(&text),
+        &["`method[0].interior`", "`ls`", "`lsmps`", "`mps`", "`sph`"],
+    );
 }
 
 #[test]

@@ -69,6 +69,26 @@ pub enum Verdict {
     Exact,
     /// A graded check that solved but is above the exactness band.
     Inexact,
+    /// A pass/fail check that missed its band, as a plugin of the pair declares it will
+    /// ([`crate::KnownLimitation`]): shown, not a failure of the run.
+    XFail {
+        /// Why the check failed, as measured.
+        failure: String,
+        /// The plugin that declared the limitation.
+        plugin: String,
+        /// The declared reason.
+        reason: String,
+        /// The declared numbers.
+        numbers: String,
+    },
+    /// A check that passed although a plugin of the pair declares it fails: shown, so that
+    /// the stale declaration is noticed, but not a failure of the run.
+    XPass {
+        /// The plugin that declared the limitation.
+        plugin: String,
+        /// The declared reason.
+        reason: String,
+    },
 }
 
 impl Verdict {
@@ -80,13 +100,26 @@ impl Verdict {
             Self::Skipped(_) => "skipped",
             Self::Exact => "exact",
             Self::Inexact => "inexact",
+            Self::XFail { .. } => "xfail",
+            Self::XPass { .. } => "xpass",
         }
     }
 
-    /// The reason of a failure or skip.
-    pub fn reason(&self) -> Option<&str> {
+    /// The reason of a failure, skip, expected failure or unexpected pass.
+    pub fn reason(&self) -> Option<String> {
         match self {
-            Self::Fail(r) | Self::Skipped(r) => Some(r),
+            Self::Fail(r) | Self::Skipped(r) => Some(r.clone()),
+            Self::XFail {
+                failure,
+                plugin,
+                reason,
+                numbers,
+            } => Some(format!(
+                "{failure}; known limitation of `{plugin}`: {reason} (declared: {numbers})"
+            )),
+            Self::XPass { plugin, reason } => Some(format!(
+                "passed, but `{plugin}` declares it a known limitation: {reason}"
+            )),
             _ => None,
         }
     }

@@ -20,10 +20,12 @@
 //! breaks it. Exactness for quadratics separates consistent treatments from first-order
 //! ones, but plugins do not declare their order, so it is reported as a grade and never
 //! fails a run. A run passes iff no check fails; declined checks are skipped with the
-//! treatment's reason.
+//! treatment's reason. A failure that a plugin of the pair declares ([`KnownLimitation`]) is an
+//! `xfail` and a declared check that passes an `xpass`; neither fails the run.
 
 pub use bands::{Bands, Judgement, Verdict};
 pub use battery::{Battery, CheckKind, Pair};
+pub use limitations::{Declared, KnownLimitation};
 pub use scorecard::{CheckResult, Counts, ReportFormat, Scorecard};
 
 use crate::{PluginKind, Registry, RegistryError, RunOptions, RunRecord, run_cases};
@@ -33,6 +35,7 @@ pub use command::check_command;
 mod bands;
 mod battery;
 mod command;
+mod limitations;
 mod scorecard;
 
 /// Every registered boundary treatment with every registered interior scheme, in name order.
@@ -96,12 +99,18 @@ pub fn run_checks(
                 CheckKind::Convergence => bands.judge_convergence(&runs),
                 CheckKind::Robustness => bands.judge_robustness(&runs),
             };
+            let bc = battery::condition_name(check.bc);
+            let problem = (check.shape, check.solution, bc);
+            let judgement = limitations::apply(
+                judgement,
+                registry.known_limitation(&pair, check.kind, problem),
+            );
             results.push(CheckResult {
                 pair: pair.clone(),
                 kind: check.kind,
                 shape: check.shape.into(),
                 solution: check.solution.into(),
-                bc: battery::condition_name(check.bc).into(),
+                bc: bc.into(),
                 judgement,
             });
         }

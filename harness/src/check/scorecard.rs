@@ -65,6 +65,10 @@ pub struct Counts {
     pub exact: usize,
     /// Graded checks above the exactness band.
     pub inexact: usize,
+    /// Failed checks that a plugin of the pair declares as a known limitation.
+    pub xfail: usize,
+    /// Passed checks that a plugin of the pair declares as a known limitation.
+    pub xpass: usize,
 }
 
 /// Every check of every pair, in battery order within pair order.
@@ -98,6 +102,11 @@ fn legend(bands: &Bands) -> Vec<String> {
          means the treatment declines the problem (its capabilities, or an unsupported case), \
          with its reason. The run passes iff no check FAILs."
             .into(),
+        "`xfail`: the check failed, and a plugin of the pair declares this failure as a known \
+         limitation (in its Cargo.toml and README), with the reason and the numbers; it does not \
+         fail the run. `xpass`: a declared check that passed; shown so that the declaration is \
+         revisited, and it does not fail the run either."
+            .into(),
     ]
 }
 
@@ -112,6 +121,8 @@ impl Scorecard {
                 Verdict::Skipped(_) => c.skipped += 1,
                 Verdict::Exact => c.exact += 1,
                 Verdict::Inexact => c.inexact += 1,
+                Verdict::XFail { .. } => c.xfail += 1,
+                Verdict::XPass { .. } => c.xpass += 1,
             }
         }
         c
@@ -142,13 +153,15 @@ impl Scorecard {
     fn totals(&self) -> String {
         let c = self.counts();
         format!(
-            "{} checks on {} pair{}: {} passed, {} failed, {} skipped; patch grade: {} exact, {} inexact",
+            "{} checks on {} pair{}: {} passed, {} failed, {} skipped, {} xfail, {} xpass; patch grade: {} exact, {} inexact",
             self.results.len(),
             self.pairs().len(),
             if self.pairs().len() == 1 { "" } else { "s" },
             c.passed,
             c.failed,
             c.skipped,
+            c.xfail,
+            c.xpass,
             c.exact,
             c.inexact
         )
@@ -161,20 +174,27 @@ impl Scorecard {
         };
         let c = part.counts();
         format!(
-            "{} passed, {} failed, {} skipped; patch {}/{} exact",
+            "{} passed, {} failed, {} skipped, {} xfail, {} xpass; patch {}/{} exact",
             c.passed,
             c.failed,
             c.skipped,
+            c.xfail,
+            c.xpass,
             c.exact,
             c.exact + c.inexact
         )
     }
 
-    fn status_line(&self) -> &'static str {
-        if self.passed() {
-            "result: PASS (every supported check passed)"
-        } else {
-            "result: FAIL"
+    fn status_line(&self) -> String {
+        let c = self.counts();
+        match (self.passed(), c.xfail) {
+            (false, _) => "result: FAIL".into(),
+            (true, 0) => "result: PASS (every supported check passed)".into(),
+            (true, n) => format!(
+                "result: PASS (every supported check passed, except {n} declared known \
+                 limitation{} that failed as expected)",
+                if n == 1 { "" } else { "s" }
+            ),
         }
     }
 
@@ -245,7 +265,7 @@ impl Scorecard {
                     if !detail.is_empty() {
                         detail.push_str("; ");
                     }
-                    detail.push_str(reason);
+                    detail.push_str(&reason);
                 }
                 let _ = writeln!(
                     out,
@@ -339,7 +359,9 @@ mod tests {
                 failed: 1,
                 skipped: 1,
                 exact: 1,
-                inexact: 1
+                inexact: 1,
+                xfail: 0,
+                xpass: 0,
             }
         );
         let empty = Scorecard {
@@ -385,6 +407,80 @@ mod tests {
             "| robustness | box | taylor-green | neumann | max/median - | < 5 | skipped | L2 1.00e-2 → 2.50e-3; `ghost` does not support Dirichlet pieces |"
         ), "{md}");
         assert!(md.contains("**result: PASS"));
+    }
+
+    fn declared(verdict: Verdict) -> Scorecard {
+        let mut card = card(Verdict::Pass);
+        card.results.push(result(
+            &Pair::new("mirror", "ls"),
+            CheckKind::Robustness,
+            Some(17.23),
+            verdict,
+        ));
+        card
+    }
+
+    #[test]
+    fn an_xfail_is_shown_with_its_reason_and_does_not_fail_the_run() {
+        let card = declared(Verdict::XFail {
+            failure: "seed 8 has 17.2 times the median error (limit 5)".into(),
+            plugin: "mirror".into(),
+            reason: "one-sided near-wall fits".into(),
+            numbers: "max/median 17.2".into(),
+        });
+        assert!(card.passed());
+        assert_eq!(card.counts().xfail, 1);
+        assert_eq!(card.counts().failed, 0);
+        let text = card.text();
+        let row = text
+            .lines()
+            .find(|l| l.contains("17.23"))
+            .expect("the robustness row");
+        assert!(row.trim_end().ends_with("xfail"), "{row}");
+        assert!(
+            text.contains(
+                "reason: seed 8 has 17.2 times the median error (limit 5); known limitation of \
+                 `mirror`: one-sided near-wall fits (declared: max/median 17.2)"
+            ),
+            "{text}"
+        );
+        assert!(text.contains("1 xfail, 0 xpass"), "{text}");
+        assert!(
+            text.trim_end()
+                .ends_with("except 1 declared known limitation that failed as expected)"),
+            "{text}"
+        );
+        let md = card.markdown();
+        assert!(md.contains("| xfail | L2 1.00e-2"), "{md}");
+        assert!(md.contains("known limitation of `mirror`"), "{md}");
+        assert!(md.contains("`xfail`: the check failed"), "{md}");
+    }
+
+    #[test]
+    fn an_xpass_is_shown_and_does_not_fail_the_run() {
+        let card = declared(Verdict::XPass {
+            plugin: "mirror".into(),
+            reason: "one-sided near-wall fits".into(),
+        });
+        assert!(card.passed());
+        assert_eq!(card.counts().xpass, 1);
+        let text = card.text();
+        assert!(text.contains("reason: passed, but `mirror` declares it a known limitation"));
+        assert!(text.contains("0 xfail, 1 xpass"), "{text}");
+        assert!(
+            text.trim_end()
+                .ends_with("result: PASS (every supported check passed)")
+        );
+        // A real failure still fails the run beside an xfail.
+        let mut bad = declared(Verdict::XFail {
+            failure: "f".into(),
+            plugin: "mirror".into(),
+            reason: "r".into(),
+            numbers: "n".into(),
+        });
+        bad.results[0].judgement.verdict = Verdict::Fail("order 0.1".into());
+        assert!(!bad.passed());
+        assert!(bad.text().trim_end().ends_with("result: FAIL"));
     }
 
     #[test]

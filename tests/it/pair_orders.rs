@@ -1,0 +1,122 @@
+//! Every boundary × interior pair on the paper's three shapes: the global L2 order of the
+//! Taylor–Green pressure under its exact Neumann data, n = 21, 41, 81
+//! (`experiments/treatments.toml`, regular particles).
+//!
+//! The band comes from the order of the treatments: the first-order ones (`adami`, `ghost`,
+//! `mdbc`, `vpm`, `mirror` and `example-ghost` with a positive-weight scheme) converge at
+//! order 1, so every pair must reach 0.8, the conformance battery's band; `lrbp` is exact for
+//! quadratics with every registered scheme (its patch test), so its pairs must reach 1.8. A
+//! pair may instead decline a shape, with the reason the treatment gives (its declared
+//! capabilities), or be a known limitation listed below and explained in the plugin's README;
+//! a known limitation that reaches the band fails this test, so that it is revisited.
+
+use std::collections::BTreeMap;
+use std::path::Path;
+
+use bcbench_harness::{Manifest, Pair, RunOptions, Status, all_pairs, run_cases};
+
+use crate::common::registry;
+
+/// The shapes of the done-when: the paper's box, triangle and quarter disc.
+const SHAPES: [&str; 3] = ["box", "triangle", "quarter-disc"];
+
+/// Pairs that decline a shape through their declared capabilities (boundary, shape).
+const DECLINED: [(&str, &str); 1] = [
+    // `example-ghost` copies the particle's value (dp/dn = 0 only); the arc's data are not zero.
+    ("example-ghost", "quarter-disc"),
+];
+
+/// Known limitations (boundary, interior, shape), each explained in the plugin's README.
+const LIMITED: [(&str, &str, &str); 2] = [
+    // methods/mirror/README.md, "Known limitations": the empty wall row carries no flux with a
+    // positive distance-only weight, and the arc's Neumann data are not zero.
+    ("mirror", "mps", "quarter-disc"),
+    ("mirror", "sph", "quarter-disc"),
+];
+
+#[test]
+fn every_pair_converges_on_the_three_shapes_or_declines_with_a_reason() {
+    let registry = registry();
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("experiments/treatments.toml");
+    let text = std::fs::read_to_string(&path).expect("the treatment study");
+    let manifest = Manifest::parse(&path, &text, &registry).expect("a valid manifest");
+    let cases: Vec<_> = manifest
+        .cases()
+        .into_iter()
+        .filter(|c| SHAPES.contains(&c.problem.name.as_str()))
+        .collect();
+    let records: Vec<_> = run_cases(&cases, &registry, &RunOptions::default())
+        .into_iter()
+        .map(|(r, _)| r)
+        .collect();
+
+    // The study covers every registered pair.
+    let mut pairs: Vec<Pair> = records
+        .iter()
+        .map(|r| Pair::new(&r.boundary, &r.interior))
+        .collect();
+    pairs.sort();
+    pairs.dedup();
+    assert_eq!(
+        pairs,
+        all_pairs(&registry),
+        "treatments.toml lists every pair"
+    );
+
+    // (boundary, interior, shape) -> (status, order of the finest run, reason).
+    let mut found = BTreeMap::new();
+    for r in &records {
+        assert_ne!(
+            r.status,
+            Status::Failed,
+            "{}/{} on {} at n = {:?}: {}",
+            r.boundary,
+            r.interior,
+            r.problem,
+            r.n,
+            r.message
+        );
+        if r.n == Some(81) || r.status == Status::Skipped {
+            let key = (r.boundary.clone(), r.interior.clone(), r.problem.clone());
+            found.insert(key, (r.status, r.order_l2, r.message.clone()));
+        }
+    }
+    let mut report = Vec::new();
+    for ((b, i, shape), (status, order, message)) in &found {
+        let declined = DECLINED.contains(&(b.as_str(), shape.as_str()));
+        let limited = LIMITED.contains(&(b.as_str(), i.as_str(), shape.as_str()));
+        match status {
+            Status::Skipped => {
+                assert!(declined, "{b}/{i} declines {shape} unexpectedly: {message}");
+                assert!(
+                    !message.is_empty(),
+                    "{b}/{i} declines {shape} without a reason"
+                );
+                report.push(format!("{b}/{i} {shape}: declined ({message})"));
+            }
+            _ => {
+                assert!(!declined, "{b}/{i} no longer declines {shape}");
+                let order = order.expect("a series of three grids has an order");
+                let band = if b == "lrbp" { 1.8 } else { 0.8 };
+                if limited {
+                    assert!(
+                        order < 0.8,
+                        "{b}/{i} on {shape}: order {order:.2} reaches 0.8; revisit the known limitation"
+                    );
+                } else {
+                    assert!(
+                        order >= band,
+                        "{b}/{i} on {shape}: global L2 order {order:.2} below {band}"
+                    );
+                }
+                report.push(format!("{b}/{i} {shape}: order {order:.2}"));
+            }
+        }
+    }
+    assert_eq!(
+        found.len(),
+        all_pairs(&registry).len() * SHAPES.len(),
+        "one entry per pair and shape"
+    );
+    println!("{}", report.join("\n"));
+}
