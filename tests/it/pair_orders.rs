@@ -5,7 +5,8 @@
 //! The band comes from the order of the treatments: the first-order ones (`adami`, `ghost`,
 //! `mdbc`, `vpm`, `mirror` and `example-ghost` with a positive-weight scheme) converge at
 //! order 1, so every pair must reach 0.8, the conformance battery's band; `lrbp` is exact for
-//! quadratics with every registered scheme (its patch test), so its pairs must reach 1.8. A
+//! quadratics with every registered scheme (its patch test), and `exact` leaves every scheme
+//! its full lattice support with exact wall values, so their pairs must reach 1.8. A
 //! pair may instead decline a shape, with the reason the treatment gives (its declared
 //! capabilities), or be a known limitation listed below and explained in the plugin's README;
 //! a known limitation that reaches the band fails this test, so that it is revisited.
@@ -97,7 +98,11 @@ fn every_pair_converges_on_the_three_shapes_or_declines_with_a_reason() {
             _ => {
                 assert!(!declined, "{b}/{i} no longer declines {shape}");
                 let order = order.expect("a series of three grids has an order");
-                let band = if b == "lrbp" { 1.8 } else { 0.8 };
+                let band = if b == "lrbp" || b == "exact" {
+                    1.8
+                } else {
+                    0.8
+                };
                 if limited {
                     assert!(
                         order < 0.8,

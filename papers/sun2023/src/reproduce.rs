@@ -1,6 +1,7 @@
 //! `bcbench reproduce`: every result of Sun et al. (2023) from one command.
 //!
-//! Runs the manifests `experiments/<name>.toml` of [`EXPERIMENTS`] through the result cache
+//! Runs the manifests `experiments/<name>.toml` of [`EXPERIMENTS`], then those of the added
+//! studies [`STUDIES`] that exist (the part "Which wall treatment?"), through the result cache
 //! ([`run_cached`]), writes `results/<name>/{runs.csv, runs.parquet, runs.mcap}`, then
 //! rebuilds the report under `paper/` from those logs ([`build_report`]).
 //!
@@ -20,7 +21,7 @@ use bcbench_harness::{
     output_error, progress_bar, run_experiment, with_threads,
 };
 
-use crate::report::{EXPERIMENTS, ReportError, build_report};
+use crate::report::{EXPERIMENTS, ReportError, STUDIES, build_report};
 
 /// Where `reproduce` reads and writes.
 #[derive(Debug, Clone, PartialEq, Eq)]
@@ -70,8 +71,8 @@ impl From<ReportError> for Error {
     }
 }
 
-/// Runs the three experiments (through the cache unless `options.cache` is off), then writes
-/// the report. Prints one line per experiment and the report's files to `out`.
+/// Runs the three experiments and the added studies whose manifests exist (through the cache
+/// unless `options.cache` is off), then writes the report. Prints one line per experiment and the report's files to `out`.
 pub fn reproduce(
     options: &ReproduceOptions,
     registry: &Registry,
@@ -80,9 +81,12 @@ pub fn reproduce(
     let store = options
         .cache
         .then(|| Store::new(options.results.join("cache")));
+    let path = |name: &str| options.experiments.join(format!("{name}.toml"));
     let manifests = EXPERIMENTS
         .iter()
-        .map(|name| Manifest::load(&options.experiments.join(format!("{name}.toml")), registry))
+        .copied()
+        .chain(STUDIES.iter().copied().filter(|name| path(name).is_file()))
+        .map(|name| Manifest::load(&path(name), registry))
         .collect::<Result<Vec<_>, _>>()?;
     let start = Instant::now();
     for manifest in &manifests {
@@ -203,6 +207,26 @@ label = "MPS-VPM"
             ),
         )
         .unwrap();
+        let pairs = "[[method]]\nboundary = \"lrbp\"\ninterior = \"mps\"\n\
+                     [[method]]\nboundary = \"vpm\"\ninterior = \"mps\"\n\
+                     [[method]]\nboundary = \"mirror\"\ninterior = \"mps\"\n";
+        std::fs::write(
+            dir.join("treatments.toml"),
+            format!(
+                "[experiment]\nname = \"treatments\"\n[[problem]]\nname = \"box\"\n{box_}\n{tg}\n\
+                 bc = \"neumann\"\n[particles]\nn = [11, 15]\n{pairs}"
+            ),
+        )
+        .unwrap();
+        std::fs::write(
+            dir.join("treatments-noisy.toml"),
+            format!(
+                "[experiment]\nname = \"treatments-noisy\"\n[[problem]]\nname = \"box\"\n{box_}\n\
+                 {tg}\nbc = \"neumann\"\n[particles]\nn = [13]\nnoise = 0.1\n\
+                 seeds = {{ count = 3, first = 1 }}\n{pairs}"
+            ),
+        )
+        .unwrap();
     }
 
     #[test]
@@ -223,7 +247,7 @@ label = "MPS-VPM"
         reproduce(&options, &registry, &mut out).unwrap();
         let text = String::from_utf8(out).unwrap();
         assert!(text.contains("0 from the cache"), "{text}");
-        for name in EXPERIMENTS {
+        for name in EXPERIMENTS.iter().chain(&STUDIES) {
             for file in ["runs.csv", "runs.parquet", "runs.mcap"] {
                 assert!(
                     options.results.join(name).join(file).is_file(),
@@ -241,6 +265,9 @@ label = "MPS-VPM"
             "Does LRBP beat VPM over the 3 perturbed layouts?",
             registry.code_version(),
             "figures/fig5-convergence.png",
+            "## 7. Which wall treatment?",
+            "tables/treatments-mps.csv",
+            "figures/fig-treatments-cost.png",
         ] {
             assert!(report.contains(needle), "missing `{needle}` in the report");
         }
@@ -272,12 +299,19 @@ label = "MPS-VPM"
             "fig7-seeds",
             "fig10-boundary",
             "fig11-error-maps",
+            "fig-treatments-cost",
         ] {
             let png =
                 std::fs::read(options.paper.join("figures").join(format!("{fig}.png"))).unwrap();
             assert_eq!(&png[1..4], b"PNG", "{fig}");
         }
         assert!(options.paper.join("tables/table1.parquet").is_file());
+        assert!(
+            options
+                .paper
+                .join("tables/treatments-mps.parquet")
+                .is_file()
+        );
 
         // A second run computes nothing and rewrites the same report.
         let mut out = Vec::new();

@@ -11,6 +11,7 @@
 //! | `fig9-layout-shapes` | Fig. 9 | particle kinds of the triangle and the quarter disc |
 //! | `fig10-boundary` | Fig. 10 | boundary pressure against boundary-point index, with the exact one |
 //! | `fig11-error-maps` | Fig. 11 | error maps of the two shapes, VPM and LRBP |
+//! | `fig-treatments-cost` | – | "Which wall treatment?": error against setup + solve time |
 //!
 //! Entry point: [`draw_figures`].
 //!
@@ -28,12 +29,14 @@ use crate::LoggedRun;
 
 pub use boundary::boundary_figure;
 pub use convergence::convergence_figure;
+pub use cost::cost_figure;
 pub use maps::{error_maps_figure, layout_figure, pressure_maps_figure};
 pub use seeds::seeds_figure;
 
 mod boundary;
 mod colour;
 mod convergence;
+mod cost;
 mod maps;
 mod seeds;
 

@@ -24,6 +24,8 @@ pub(crate) struct Inputs<'a> {
     pub paper_dir: &'a Path,
     /// The code version of the binary writing the report.
     pub code_version: &'a str,
+    /// The part "Which wall treatment?", rendered.
+    pub treatments: &'a str,
 }
 
 fn relative(path: &Path, base: &Path) -> String {
@@ -401,6 +403,8 @@ pub(crate) fn render(inputs: &Inputs<'_>) -> String {
             relative(&f.svg, inputs.paper_dir)
         );
     }
+    out.push('\n');
+    out.push_str(inputs.treatments);
     out
 }
 

@@ -5,7 +5,9 @@
 //!
 //! - `REPRODUCTION.md`: every claim of the paper next to ours, with a verdict;
 //! - `tables/<name>.{csv,parquet,md}`: the tables of [`crate::tables`];
-//! - `figures/<name>.{png,svg}`: the figures of [`crate::draw_figures`].
+//! - `figures/<name>.{png,svg}`: the figures of [`crate::draw_figures`];
+//! - the part "Which wall treatment?" (its tables `treatments-<interior>` and the figure
+//!   `fig-treatments-cost`) from the logs of the added studies [`STUDIES`].
 //!
 //! Entry points: [`build_report`], [`Studies::load`].
 //!
@@ -31,8 +33,10 @@ mod markdown;
 mod orders;
 mod seeds;
 mod shapes;
+mod treatments;
 
 pub use findings::{ERROR_TOLERANCE, ORDER_TOLERANCE};
+pub use treatments::STUDIES;
 
 /// The experiments of the reproduction, in the paper's order: Section 3.1, 3.2, 3.3.
 pub const EXPERIMENTS: [&str; 3] = ["convergence", "irregular", "shapes"];
@@ -242,18 +246,36 @@ pub fn build_report(
     let reference = Reference::load(reference)?;
     let studies = Studies::load(results)?;
     let tables = report_tables(&studies, &reference);
+    let [regular, noisy] = treatments::load(results)?;
+    let treatment_tables = treatments::tables(&regular, &noisy);
+    let mut tables = tables;
+    tables.extend(treatment_tables.iter().cloned());
     let table_dir = paper.join("tables");
     let mut table_files = Vec::new();
     for t in &tables {
         table_files.push(t.write(&table_dir)?);
     }
-    let figures = draw_figures(
+    let mut figures = draw_figures(
         &studies.convergence,
         &studies.irregular,
         &studies.shapes,
         &reference,
         &paper.join("figures"),
     )?;
+    let cost = crate::figures::cost_figure(&regular, &paper.join("figures"))?;
+    let link = cost.as_ref().map(|f| {
+        let rel = |p: &Path| {
+            p.strip_prefix(paper)
+                .unwrap_or(p)
+                .components()
+                .map(|c| c.as_os_str().to_string_lossy().into_owned())
+                .collect::<Vec<_>>()
+                .join("/")
+        };
+        (rel(&f.png), f.caption.clone(), rel(&f.svg))
+    });
+    figures.extend(cost);
+    let treatments = treatments::section(&treatment_tables, link, &regular, &noisy);
     let text = markdown::render(&markdown::Inputs {
         studies: &studies,
         reference: &reference,
@@ -261,6 +283,7 @@ pub fn build_report(
         figures: &figures,
         paper_dir: paper,
         code_version,
+        treatments: &treatments,
     });
     let report = paper.join("REPRODUCTION.md");
     crate::write_atomic(&report, text.as_bytes()).map_err(|source| ReportError::Io {
