@@ -14,6 +14,8 @@ use bcbench_core::{
     BoundaryPlugin, BoundaryTreatment, InteriorPlugin, InteriorScheme, Plugin, PluginInfo,
 };
 
+use crate::check::{CheckKind, Declared, KnownLimitation, Pair};
+
 /// Which plugin API a plugin implements.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash)]
 pub enum PluginKind {
@@ -129,6 +131,7 @@ struct Entry<T: ?Sized> {
     info: PluginInfo,
     build: Constructor<T>,
     valid_keys: Vec<String>,
+    limitations: &'static [KnownLimitation],
 }
 
 /// Registered plugins, by kind and name (iteration in name order), and the code version that
@@ -207,6 +210,7 @@ fn insert<P: Plugin, T: ?Sized>(
     map: &mut BTreeMap<&'static str, Entry<T>>,
     kind: PluginKind,
     build: Constructor<T>,
+    limitations: &'static [KnownLimitation],
 ) -> Result<(), RegistryError> {
     let name = P::INFO.name;
     if map.contains_key(name) {
@@ -219,6 +223,7 @@ fn insert<P: Plugin, T: ?Sized>(
         info: P::INFO,
         build,
         valid_keys: keys_of::<P::Params>(),
+        limitations,
     };
     map.insert(name, entry);
     Ok(())
@@ -242,19 +247,37 @@ impl Registry {
 
     /// Registers a boundary treatment under `P::INFO.name`.
     pub fn add_boundary<P: BoundaryPlugin>(&mut self) -> Result<(), RegistryError> {
+        self.add_boundary_with::<P>(&[])
+    }
+
+    /// Registers a boundary treatment with the known limitations its manifest declares.
+    pub fn add_boundary_with<P: BoundaryPlugin>(
+        &mut self,
+        limitations: &'static [KnownLimitation],
+    ) -> Result<(), RegistryError> {
         insert::<P, _>(
             &mut self.boundary,
             PluginKind::Boundary,
             build_boundary::<P>,
+            limitations,
         )
     }
 
     /// Registers an interior scheme under `P::INFO.name`.
     pub fn add_interior<P: InteriorPlugin>(&mut self) -> Result<(), RegistryError> {
+        self.add_interior_with::<P>(&[])
+    }
+
+    /// Registers an interior scheme with the known limitations its manifest declares.
+    pub fn add_interior_with<P: InteriorPlugin>(
+        &mut self,
+        limitations: &'static [KnownLimitation],
+    ) -> Result<(), RegistryError> {
         insert::<P, _>(
             &mut self.interior,
             PluginKind::Interior,
             build_interior::<P>,
+            limitations,
         )
     }
 
@@ -269,6 +292,39 @@ impl Registry {
             .values()
             .map(|e| (PluginKind::Interior, e.info));
         b.chain(i).collect()
+    }
+
+    /// The known limitations a plugin declares (empty when it declares none or is not
+    /// registered).
+    pub fn limitations(&self, kind: PluginKind, name: &str) -> &'static [KnownLimitation] {
+        match kind {
+            PluginKind::Boundary => self.boundary.get(name).map_or(&[], |e| e.limitations),
+            PluginKind::Interior => self.interior.get(name).map_or(&[], |e| e.limitations),
+        }
+    }
+
+    /// The first declaration, by the treatment and then by the scheme of `pair`, that covers
+    /// `check` on the problem `(shape, solution, bc)`.
+    pub fn known_limitation<'a>(
+        &self,
+        pair: &'a Pair,
+        check: CheckKind,
+        problem: (&str, &str, &str),
+    ) -> Option<Declared<'a>> {
+        [
+            (PluginKind::Boundary, &pair.boundary),
+            (PluginKind::Interior, &pair.interior),
+        ]
+        .into_iter()
+        .find_map(|(kind, name)| {
+            self.limitations(kind, name)
+                .iter()
+                .find(|l| l.covers(kind, pair, check, problem))
+                .map(|limitation| Declared {
+                    plugin: name.as_str(),
+                    limitation,
+                })
+        })
     }
 
     /// Registered names of one kind, in order.
