@@ -7,9 +7,9 @@ use std::io::Write;
 use std::path::PathBuf;
 
 use bcbench_harness::{
-    Error, LogError, Manifest, OutputError, Pair, ReportFormat, RunRecord, Shard, Store,
-    check_command, diagnostics, input_error, inspect, progress_bar, prune_cache, run_experiment,
-    run_shard, summary, verify_log_in_set, with_threads,
+    Error, LogError, Manifest, OutputError, Pair, ReportFormat, RunOptions, RunRecord, Shard,
+    Store, check_command, diagnostics, input_error, inspect, progress_bar, prune_cache,
+    run_experiment_with, run_shard, summary, verify_log_in_set, with_threads,
 };
 use bcbench_sun2023::ReproduceOptions;
 use clap::{Parser, Subcommand};
@@ -50,6 +50,10 @@ pub enum Command {
         /// gets shard.json, for `bcbench merge`.
         #[arg(long, value_name = "K/N")]
         shard: Option<Shard>,
+        /// Also write each solved case's matrix, right-hand side and solution in Matrix Market
+        /// format under DIR/<case_id>/ (such cases are computed, not read from the cache).
+        #[arg(long, value_name = "DIR", conflicts_with = "shard")]
+        export_matrix: Option<PathBuf>,
     },
     /// Merge the output directories of `run --shard` into OUT/runs.{csv,parquet,mcap}, in the
     /// manifest's case order; fails, listing them, if some cases are in no shard.
@@ -243,6 +247,7 @@ pub fn execute(cli: &Cli, out: &mut dyn Write) -> Result<(), Error> {
             no_cache,
             cache,
             shard,
+            export_matrix,
         } => {
             let manifest = Manifest::load(manifest, &registry)?;
             let dir = dir
@@ -271,7 +276,17 @@ pub fn execute(cli: &Cli, out: &mut dyn Write) -> Result<(), Error> {
             });
             let mut plan = None;
             let (results, stats) = with_threads(*threads, || match shard {
-                None => run_experiment(&manifest, &registry, &dir, store.as_ref(), Some(&tick)),
+                None => run_experiment_with(
+                    &manifest,
+                    &registry,
+                    &dir,
+                    store.as_ref(),
+                    &RunOptions {
+                        keep_fields: true,
+                        progress: Some(&tick),
+                        export_matrix: export_matrix.as_deref(),
+                    },
+                ),
                 Some(shard) => run_shard(
                     &manifest,
                     &registry,

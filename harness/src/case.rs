@@ -317,6 +317,8 @@ pub struct MethodSpec {
     pub interior_params: toml::Table,
     /// Label for tables; defaults to `interior-boundary` (such as `mps-lrbp`).
     pub label: String,
+    /// The linear solver (default: sparse LU).
+    pub solver: bcbench_core::Solver,
 }
 
 impl MethodSpec {
@@ -328,6 +330,7 @@ impl MethodSpec {
             boundary_params: toml::Table::new(),
             interior_params: toml::Table::new(),
             label: format!("{interior}-{boundary}"),
+            solver: bcbench_core::Solver::Lu,
         }
     }
 }
@@ -353,8 +356,9 @@ impl Case {
     /// The inputs that determine the case's numbers, as canonical JSON: the problem (without
     /// its name), the resolution (unless `with_resolution` is false, which identifies the
     /// convergence series), the particle spec, the seed, the method names and their resolved
-    /// parameters, and the harness version. Labels and the experiment name are cosmetic and
-    /// left out.
+    /// parameters, the solver unless it is the default LU (so the ids of LU cases stay those
+    /// of before the solver choice), and the harness version. Labels and the experiment name
+    /// are cosmetic and left out.
     pub fn canonical(
         &self,
         boundary_params: &serde_json::Value,
@@ -373,6 +377,9 @@ impl Case {
             "interior": self.method.interior,
             "interior_params": interior_params,
         });
+        if self.method.solver != bcbench_core::Solver::Lu {
+            v["solver"] = serde_json::to_value(self.method.solver).unwrap_or_default();
+        }
         if with_resolution {
             v["resolution"] = serde_json::to_value(self.resolution).unwrap_or_default();
         }

@@ -40,6 +40,14 @@ pub enum Error {
         /// The pool builder's message.
         message: String,
     },
+    /// The `--export-matrix` directory cannot be created.
+    #[error("cannot create the matrix export directory {}: {message}", dir.display())]
+    Export {
+        /// The directory.
+        dir: std::path::PathBuf,
+        /// The I/O error.
+        message: String,
+    },
     /// Writing to the terminal failed.
     #[error("cannot write the summary: {0}")]
     Terminal(#[from] std::io::Error),

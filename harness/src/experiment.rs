@@ -103,11 +103,35 @@ pub fn run_experiment(
     store: Option<&Store>,
     progress: Option<&(dyn Fn(&RunRecord) + Sync)>,
 ) -> Result<(Vec<LoggedRun>, CacheStats), Error> {
+    let options = RunOptions {
+        keep_fields: true,
+        progress,
+        export_matrix: None,
+    };
+    run_experiment_with(manifest, registry, dir, store, &options)
+}
+
+/// [`run_experiment`] with every [`RunOptions`] (fields are always kept, for the logs).
+/// With [`RunOptions::export_matrix`], the directory is created first, so an unusable one
+/// stops the run before any case.
+pub fn run_experiment_with(
+    manifest: &Manifest,
+    registry: &Registry,
+    dir: &Path,
+    store: Option<&Store>,
+    options: &RunOptions<'_>,
+) -> Result<(Vec<LoggedRun>, CacheStats), Error> {
+    if let Some(export) = options.export_matrix {
+        std::fs::create_dir_all(export).map_err(|e| Error::Export {
+            dir: export.to_path_buf(),
+            message: e.to_string(),
+        })?;
+    }
     let out = OutputDir::open(dir)?;
     let cases = manifest.cases();
     let options = RunOptions {
         keep_fields: true,
-        progress,
+        ..*options
     };
     let (runs, mut stats) = run_cached(&cases, registry, store, &options);
     out.write_set(&runs, registry.code_version(), &manifest.experiment.name)?;

@@ -30,7 +30,7 @@ pub use convergence::{Series, fill_orders, series};
 pub use error::Error;
 pub use experiment::{
     THREADS_PER_CORE, input_error, max_threads, output_error, progress_bar, run_experiment,
-    with_threads,
+    run_experiment_with, with_threads,
 };
 pub use integrity::{record_digest, sha256_hex, verify_mcap};
 pub use manifest::{ExperimentInfo, MAX_MANIFEST_BYTES, Manifest, ManifestError};
@@ -74,6 +74,7 @@ mod convergence;
 mod document;
 mod error;
 mod experiment;
+mod export;
 mod integrity;
 mod manifest;
 mod mcap_log;

@@ -287,9 +287,7 @@ interior = "mps"
 
     /// The record without what may differ between machines: timings and provenance.
     fn comparable(r: &RunRecord) -> String {
-        let mut r = r.clone();
-        r.setup_s = None;
-        r.solve_s = None;
+        let mut r = r.without_timings();
         for field in [
             &mut r.host,
             &mut r.slurm_job_id,

@@ -104,6 +104,26 @@ pub struct RunRecord {
     pub setup_s: Option<f64>,
     /// Seconds spent in the sparse LU and the solve.
     pub solve_s: Option<f64>,
+    /// Of `setup_s`: seconds laying the particles (the lattice).
+    pub particles_s: Option<f64>,
+    /// Of `setup_s`: seconds in the treatment's setup (its neighbour searches included).
+    pub discretise_s: Option<f64>,
+    /// Of `setup_s`: seconds in the stencils and the assembly (their neighbour search
+    /// included).
+    pub assemble_s: Option<f64>,
+    /// Of `solve_s`: seconds in the LU factorisation, or building the preconditioner.
+    pub factor_s: Option<f64>,
+    /// Of `solve_s`: seconds in the triangular solves, or the Krylov iterations.
+    pub iterate_s: Option<f64>,
+    /// Seconds evaluating the errors.
+    pub evaluate_s: Option<f64>,
+    /// The linear solver: `lu`, or `iterative:<method>+<preconditioner>` (such as
+    /// `iterative:gmres+amg`).
+    pub solver: String,
+    /// Krylov iterations of an iterative solve; empty for LU.
+    pub iterations: Option<u64>,
+    /// Relative residual `‖Ap − f‖₂ / ‖f‖₂` of the solve (what an iterative solve stops on).
+    pub solve_residual: Option<f64>,
     /// Relative residual `‖Ap − f‖∞ / ‖f‖∞` of the solve.
     pub residual: Option<f64>,
     /// Lagrange multiplier of the pure-Neumann border (0 for a compatible discrete problem).
@@ -164,6 +184,24 @@ pub struct ProbeFields {
     pub p_num: Vec<f64>,
     /// Exact pressure.
     pub p_exact: Vec<f64>,
+}
+
+impl RunRecord {
+    /// The record without its wall-clock timings (every `*_s` column empty): the part that
+    /// is bit-identical for any thread count and machine.
+    pub fn without_timings(&self) -> RunRecord {
+        RunRecord {
+            setup_s: None,
+            solve_s: None,
+            particles_s: None,
+            discretise_s: None,
+            assemble_s: None,
+            factor_s: None,
+            iterate_s: None,
+            evaluate_s: None,
+            ..self.clone()
+        }
+    }
 }
 
 impl RunFields {

@@ -10,6 +10,7 @@
 //! others still run.
 
 use std::panic::{AssertUnwindSafe, catch_unwind};
+use std::path::Path;
 
 use bcbench_core::{BoundaryTreatment, InteriorScheme, LatticeSpec, pipeline};
 
@@ -23,6 +24,9 @@ pub struct RunOptions<'a> {
     pub keep_fields: bool,
     /// Called once per finished case, from the worker thread that ran it.
     pub progress: Option<&'a (dyn Fn(&RunRecord) + Sync)>,
+    /// Write each solved case's system and solution under this directory (see
+    /// [`crate::export`]); cases are then computed, never read from the cache.
+    pub export_matrix: Option<&'a Path>,
 }
 
 impl std::fmt::Debug for RunOptions<'_> {
@@ -30,6 +34,7 @@ impl std::fmt::Debug for RunOptions<'_> {
         f.debug_struct("RunOptions")
             .field("keep_fields", &self.keep_fields)
             .field("progress", &self.progress.is_some())
+            .field("export_matrix", &self.export_matrix)
             .finish()
     }
 }
@@ -88,7 +93,7 @@ pub fn run_case(
     keep_fields: bool,
 ) -> (RunRecord, Option<RunFields>) {
     match Prepared::new(case, registry) {
-        Ok(prepared) => run_prepared(&prepared, keep_fields),
+        Ok(prepared) => run_prepared(&prepared, keep_fields, None),
         Err(e) => {
             let raw = |t: &toml::Table| serde_json::to_value(t).unwrap_or_default();
             let (bp, ip) = (
@@ -106,6 +111,7 @@ pub fn run_case(
 pub(crate) fn run_prepared(
     prepared: &Prepared<'_>,
     keep_fields: bool,
+    export: Option<&Path>,
 ) -> (RunRecord, Option<RunFields>) {
     let case = prepared.case;
     let mut record = blank_record(
@@ -115,7 +121,7 @@ pub(crate) fn run_prepared(
         prepared.case_id.clone(),
     );
     let outcome = catch_unwind(AssertUnwindSafe(|| {
-        execute(prepared, keep_fields, &mut record)
+        execute(prepared, keep_fields, export, &mut record)
     }));
     let fields = match outcome {
         Ok(Ok(Outcome::Solved(fields))) => {
@@ -192,6 +198,7 @@ fn blank_record(
 fn execute(
     prepared: &Prepared<'_>,
     keep_fields: bool,
+    export: Option<&Path>,
     record: &mut RunRecord,
 ) -> Result<Outcome, bcbench_core::Error> {
     let (case, boundary, interior) = (prepared.case, &prepared.boundary, &prepared.interior);
@@ -217,12 +224,22 @@ fn execute(
         seed: case.seed,
     };
     let re = case.particles.re_factor * dr;
-    let out = pipeline::run(&problem, spec, re, &*boundary.plugin, &*interior.plugin).map_err(
-        |failure| {
-            record.diagnostics = failure.diagnostics;
-            failure.error
-        },
-    )?;
+    record.solver = method.solver.describe();
+    let out = pipeline::run_with(
+        &problem,
+        spec,
+        re,
+        &*boundary.plugin,
+        &*interior.plugin,
+        &method.solver,
+    )
+    .map_err(|failure| {
+        record.diagnostics = failure.diagnostics;
+        failure.error
+    })?;
+    if let Some(dir) = export {
+        crate::export::write_case(dir, record, &out)?;
+    }
     let pipeline::Outcome {
         particles,
         assembled,
@@ -236,6 +253,14 @@ fn execute(
     record.diagnostics = diagnostics;
     record.setup_s = Some(timings.setup().as_secs_f64());
     record.solve_s = Some(timings.solve.as_secs_f64());
+    record.particles_s = Some(timings.particles.as_secs_f64());
+    record.discretise_s = Some(timings.discretise.as_secs_f64());
+    record.assemble_s = Some(timings.assemble.as_secs_f64());
+    record.factor_s = Some(timings.factorisation.as_secs_f64());
+    record.iterate_s = Some(timings.substitution.as_secs_f64());
+    record.evaluate_s = Some(timings.evaluation.as_secs_f64());
+    record.iterations = report.iterations;
+    record.solve_residual = Some(report.solve_residual);
     record.unknowns = Some(report.unknowns as u64);
     record.nnz = Some(report.nnz as u64);
     record.residual = Some(report.residual);

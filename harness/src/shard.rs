@@ -295,6 +295,7 @@ pub fn run_shard(
     let options = RunOptions {
         keep_fields: true,
         progress,
+        export_matrix: None,
     };
     let (runs, stats) = run_cached(&cases, registry, store, &options);
     let records: Vec<RunRecord> = runs.iter().map(|r| r.0.clone()).collect();

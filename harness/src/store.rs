@@ -251,7 +251,9 @@ pub fn run_cached(
                 Ok(prepared) => {
                     let key = store.map(|_| key_of(&prepared.canonical, registry.code_version()));
                     let cached = match (store, &key) {
-                        (Some(s), Some(k)) => lookup(s, k, &prepared, case, &warnings),
+                        (Some(s), Some(k)) if options.export_matrix.is_none() => {
+                            lookup(s, k, &prepared, case, &warnings)
+                        }
                         _ => None,
                     };
                     match cached {
@@ -260,7 +262,8 @@ pub fn run_cached(
                             hit
                         }
                         None => {
-                            let (record, fields) = run_prepared(&prepared, keep);
+                            let (record, fields) =
+                                run_prepared(&prepared, keep, options.export_matrix);
                             if let (Some(s), Some(k)) = (store, &key)
                                 && record.status != Status::Failed
                                 && let Err(e) =
@@ -360,6 +363,7 @@ interior = "mps"
         let options = RunOptions {
             keep_fields: true,
             progress: None,
+            export_matrix: None,
         };
         let (first, s1) = run_cached(&cases, &registry, Some(&store), &options);
         assert_eq!((s1.hits, s1.computed), (0, 2), "{:?}", s1.warnings);

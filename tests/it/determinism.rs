@@ -6,9 +6,7 @@ use crate::common::{box_manifest, manifest, methods, registry};
 
 /// The record without its timings, which are the only thing allowed to differ.
 fn numbers(r: &RunRecord) -> String {
-    let mut r = r.clone();
-    r.setup_s = None;
-    r.solve_s = None;
+    let r = r.without_timings();
     // Debug prints the shortest representation that round-trips, so equal text means
     // bit-identical numbers.
     format!("{r:?}")

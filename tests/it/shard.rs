@@ -17,9 +17,7 @@ fn root() -> PathBuf {
 
 /// The record without what may differ between machines and runs: timings and provenance.
 fn comparable(r: &RunRecord) -> String {
-    let mut r = r.clone();
-    r.setup_s = None;
-    r.solve_s = None;
+    let mut r = r.without_timings();
     for field in [
         &mut r.host,
         &mut r.slurm_job_id,

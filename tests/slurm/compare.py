@@ -12,7 +12,8 @@ import sys
 import pyarrow.parquet as pq
 
 # What may differ between machines and runs: timings and provenance.
-IGNORED = {"setup_s", "solve_s", "host", "slurm_job_id", "slurm_array_job_id", "slurm_array_task_id"}
+IGNORED = {"setup_s", "solve_s", "particles_s", "discretise_s", "assemble_s", "factor_s",
+           "iterate_s", "evaluate_s", "host", "slurm_job_id", "slurm_array_job_id", "slurm_array_task_id"}
 
 
 def same(a, b):

@@ -46,6 +46,7 @@ pub fn check_command(
     let options = RunOptions {
         keep_fields: false,
         progress: Some(&tick),
+        export_matrix: None,
     };
     let start = Instant::now();
     let card = crate::with_threads(threads, || run_checks(registry, &pairs, &battery, &options))?;

@@ -27,7 +27,12 @@
 //! boundary_params = { }              # optional
 //! interior_params = { }              # optional
 //! label = "MPS-VPM"                  # optional
+//! solver = "iterative"               # optional: "lu" (default) or "iterative"
+//! solver_params = { rtol = 1e-10 }   # optional, with "iterative" (see `solver`)
 //! ```
+//!
+//! `solver` and `[solver_params]` may also stand at the top (before the first table header for
+//! `solver`) as the default of every method.
 //!
 //! Entry point: [`Manifest::load`]. Every error names the file, line, column and key, and says
 //! what would be valid.
@@ -44,9 +49,11 @@ use crate::{Case, MethodSpec, ParticleSpec, PluginKind, ProblemSpec, Registry, R
 
 mod particles;
 mod problem;
+mod solver;
 
 use particles::particles;
 use problem::problem;
+use solver::solver;
 
 /// A manifest that cannot be used.
 #[derive(Debug, thiserror::Error)]
@@ -160,8 +167,16 @@ impl Manifest {
     /// Validates manifest text; `file` is used in error messages.
     pub fn parse(file: &Path, text: &str, registry: &Registry) -> Result<Self, ManifestError> {
         let doc = Document::parse(file, text)?;
-        let root = doc.root(&["experiment", "problem", "particles", "method"])?;
+        let root = doc.root(&[
+            "experiment",
+            "problem",
+            "particles",
+            "method",
+            "solver",
+            "solver_params",
+        ])?;
         let experiment = experiment(&root)?;
+        let default_solver = solver(&root, bcbench_core::Solver::Lu)?;
         let problems_node = root.require("problem", "one or more [[problem]] tables")?;
         let mut problems: Vec<Arc<ProblemSpec>> = Vec::new();
         for node in tables(&problems_node, "[[problem]]")? {
@@ -179,7 +194,7 @@ impl Manifest {
         let methods_node = root.require("method", "one or more [[method]] tables")?;
         let mut methods: Vec<Arc<MethodSpec>> = Vec::new();
         for node in tables(&methods_node, "[[method]]")? {
-            let m = method(&node, registry)?;
+            let m = method(&node, registry, default_solver)?;
             if methods.iter().any(|q| q.label == m.label) {
                 return Err(node.error(format!(
                     "method label `{}` is used twice; give this method a distinct `label`",
@@ -261,14 +276,21 @@ fn experiment(root: &TableNode<'_, '_>) -> Result<ExperimentInfo, ManifestError>
     Ok(ExperimentInfo { name, description })
 }
 
-fn method(node: &Node<'_, '_>, registry: &Registry) -> Result<MethodSpec, ManifestError> {
+fn method(
+    node: &Node<'_, '_>,
+    registry: &Registry,
+    default_solver: bcbench_core::Solver,
+) -> Result<MethodSpec, ManifestError> {
     let t = node.as_table(&[
         "boundary",
         "interior",
         "boundary_params",
         "interior_params",
         "label",
+        "solver",
+        "solver_params",
     ])?;
+    let solver = solver(&t, default_solver)?;
     let mut names = Vec::new();
     let mut tables = Vec::new();
     for (kind, key) in [
@@ -331,6 +353,7 @@ fn method(node: &Node<'_, '_>, registry: &Registry) -> Result<MethodSpec, Manife
         boundary_params,
         interior_params,
         label,
+        solver,
     })
 }
 

@@ -23,7 +23,8 @@ pub use assembly::{Assembled, assemble};
 pub use error::{Error, EvaluationError, GeometryError, SolutionError, StencilError};
 pub use evaluation::{Evaluation, evaluate, evaluate_checked};
 pub use geometry::{Arc, BoundaryPoint, Domain, Nearest, Piece, Segment, Vertex, shapes};
-pub use linsolve::{LinearSystem, SolveReport};
+pub use krylov::{IterativeParams, KrylovMethod, Preconditioner, Solver};
+pub use linsolve::{LinearSystem, SolveReport, SolveTimings};
 pub use metrics::{ErrorNorms, convergence_orders, global_order, relative_errors};
 pub use neighbours::CellList;
 pub use particles::{LatticeSpec, MAX_LATTICE_SITES, Particles};
@@ -43,10 +44,12 @@ pub use treatment::{
 /// A point or a vector of the plane, in f64.
 pub type Vec2 = nalgebra::Vector2<f64>;
 
+mod amg;
 mod assembly;
 mod error;
 mod evaluation;
 mod geometry;
+mod krylov;
 mod linsolve;
 mod metrics;
 mod neighbours;

@@ -1,4 +1,5 @@
-//! The global sparse system and its solution by sparse LU (faer).
+//! The global sparse system and its solution by sparse LU (faer) or by a preconditioned
+//! Krylov method ([`crate::krylov`]).
 //!
 //! Solves `A p = f`, or for a pure-Neumann problem (where `A·1 = 0`) the bordered system
 //!
@@ -10,11 +11,20 @@
 //! whose multiplier μ measures how far the discrete problem is from compatible (μ → 0 under
 //! refinement for a consistent scheme) and whose `1ᵀp = 0` fixes the free constant.
 //!
+//! The iterative solver keeps the border: it runs on the bordered matrix itself, with the
+//! block-diagonal preconditioner `diag(M, 1)` where `M` approximates `A + α e_r e_rᵀ` (the
+//! deflated matrix of the LU path, nonsingular). The bordered operator differs from
+//! `diag(A + α e_r e_rᵀ, 1)` by a matrix of rank at most three, so the Krylov method needs only
+//! a few more iterations than on a nonsingular `A`.
+//!
 //! # note
-//! `A` is square, sparse and in general non-symmetric. LU is computed sequentially, so the
-//! result is bit-identical whatever the thread count.
+//! `A` is square, sparse and in general non-symmetric. LU and the Krylov methods are computed
+//! sequentially, so the result is bit-identical whatever the thread count.
+
+use std::time::{Duration, Instant};
 
 use crate::Error;
+use crate::krylov::{self, Csr, Operator, Solver};
 
 /// A square sparse system in row form.
 #[derive(Debug, Clone, PartialEq)]
@@ -38,6 +48,22 @@ pub struct SolveReport {
     pub residual: f64,
     /// The Lagrange multiplier μ of the border, if bordered.
     pub multiplier: Option<f64>,
+    /// `‖A p − f‖₂ / ‖f‖₂` (absolute when `f = 0`), the quantity an iterative solve
+    /// stops on.
+    pub solve_residual: f64,
+    /// Krylov iterations; `None` for LU.
+    pub iterations: Option<u64>,
+}
+
+/// Wall-clock time of the two steps of a solve.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct SolveTimings {
+    /// LU: building the matrix, the symbolic and the numeric factorisation. Iterative: the
+    /// compressed matrix and the preconditioner.
+    pub factorisation: Duration,
+    /// LU: the triangular solves. Iterative: the Krylov iterations. Both with the final
+    /// residual checks.
+    pub solve: Duration,
 }
 
 /// Above this relative residual the LU solution is not trusted.
@@ -55,6 +81,16 @@ impl LinearSystem {
     /// Cost: one symbolic and one numeric sparse LU factorisation, then two triangular
     /// solves; for 2D stencils about O(N^1.5) with nested-dissection-like orderings.
     pub fn solve(&self) -> Result<(Vec<f64>, SolveReport), Error> {
+        self.solve_with(&Solver::Lu).map(|(x, r, _)| (x, r))
+    }
+
+    /// Solves with `solver`: [`Solver::Lu`] as [`LinearSystem::solve`], or a preconditioned
+    /// Krylov method, which fails with [`Error::Solve`] (and the reason) when it does not
+    /// reach its tolerance within its iteration limit. Also returns the time of each step.
+    pub fn solve_with(
+        &self,
+        solver: &Solver,
+    ) -> Result<(Vec<f64>, SolveReport, SolveTimings), Error> {
         let n = self.dim();
         if n == 0 || (self.bordered && n == 1) {
             return Err(Error::Solve("the system has no unknowns".into()));
@@ -71,11 +107,18 @@ impl LinearSystem {
                 )));
             }
         }
-        let sol = if self.bordered {
-            self.solve_bordered()?
-        } else {
-            self.solve_plain()?
+        let mut timings = SolveTimings::default();
+        let mut iterations = None;
+        let sol = match solver {
+            Solver::Lu if self.bordered => self.solve_bordered(&mut timings)?,
+            Solver::Lu => self.solve_plain(&mut timings)?,
+            Solver::Iterative(p) => {
+                let (x, it) = self.solve_iterative(p, &mut timings)?;
+                iterations = Some(it as u64);
+                x
+            }
         };
+        let start = Instant::now();
         if sol.iter().any(|v| !v.is_finite()) {
             return Err(Error::Solve(
                 "the matrix is singular: LU produced non-finite values".into(),
@@ -84,9 +127,15 @@ impl LinearSystem {
         let residual = self.relative_residual(&sol);
         if residual.is_nan() || residual > RESIDUAL_LIMIT {
             return Err(Error::Solve(format!(
-                "the matrix is singular or ill-conditioned: relative residual {residual:.3e} after LU"
+                "the matrix is singular or ill-conditioned: relative residual {residual:.3e} after {}",
+                if iterations.is_some() {
+                    "the iterative solve"
+                } else {
+                    "LU"
+                }
             )));
         }
+        let solve_residual = self.relative_residual_2(&sol);
         let nnz = self.rows.iter().map(Vec::len).sum();
         let (unknowns, multiplier) = if self.bordered {
             (n - 1, Some(sol[n - 1]))
@@ -95,6 +144,7 @@ impl LinearSystem {
         };
         let mut sol = sol;
         sol.truncate(unknowns);
+        timings.solve += start.elapsed();
         Ok((
             sol,
             SolveReport {
@@ -102,8 +152,96 @@ impl LinearSystem {
                 nnz,
                 residual,
                 multiplier,
+                solve_residual,
+                iterations,
             },
+            timings,
         ))
+    }
+
+    /// Writes the matrix in Matrix Market coordinate format (`real general`, one-based
+    /// indices, every value in shortest round-trip form, so a reader gets the same f64).
+    pub fn write_matrix_market(&self, w: &mut dyn std::io::Write) -> std::io::Result<()> {
+        let n = self.dim();
+        let nnz: usize = self.rows.iter().map(Vec::len).sum();
+        writeln!(w, "%%MatrixMarket matrix coordinate real general")?;
+        writeln!(w, "{n} {n} {nnz}")?;
+        for (i, row) in self.rows.iter().enumerate() {
+            for &(j, v) in row {
+                writeln!(w, "{} {} {v:e}", i + 1, j + 1)?;
+            }
+        }
+        Ok(())
+    }
+
+    /// Writes `v` as a Matrix Market dense column (`array real general`).
+    pub fn write_vector_market(v: &[f64], w: &mut dyn std::io::Write) -> std::io::Result<()> {
+        writeln!(w, "%%MatrixMarket matrix array real general")?;
+        writeln!(w, "{} 1", v.len())?;
+        for x in v {
+            writeln!(w, "{x:e}")?;
+        }
+        Ok(())
+    }
+
+    /// `‖A x − f‖₂ / ‖f‖₂` (absolute when `f = 0`).
+    fn relative_residual_2(&self, x: &[f64]) -> f64 {
+        let mut r2 = 0.0;
+        for (i, row) in self.rows.iter().enumerate() {
+            let ax: f64 = row.iter().map(|&(j, v)| v * x[j]).sum();
+            r2 += (ax - self.rhs[i]) * (ax - self.rhs[i]);
+        }
+        let f2: f64 = self.rhs.iter().map(|v| v * v).sum();
+        if f2 > 0.0 {
+            (r2 / f2).sqrt()
+        } else {
+            r2.sqrt()
+        }
+    }
+
+    /// The row of the deflation shift and its size: the largest coefficient of row `r`.
+    fn shift(&self, r: usize) -> f64 {
+        let m = self.dim() - 1;
+        let alpha = self.rows[r]
+            .iter()
+            .filter(|t| t.0 < m)
+            .fold(0.0f64, |a, t| a.max(t.1.abs()));
+        if alpha > 0.0 { alpha } else { 1.0 }
+    }
+
+    /// The Krylov solve (see the module note for the bordered case).
+    fn solve_iterative(
+        &self,
+        p: &krylov::IterativeParams,
+        timings: &mut SolveTimings,
+    ) -> Result<(Vec<f64>, usize), Error> {
+        let start = Instant::now();
+        let m = self.dim() - usize::from(self.bordered);
+        let a = Csr::from_rows(&self.rows, m, None);
+        let precond = if self.bordered {
+            // The shift takes the diagonal's sign, so that it cannot cancel the diagonal.
+            let diag = self.rows[0].iter().find(|t| t.0 == 0).map_or(0.0, |t| t.1);
+            let alpha = if diag < 0.0 {
+                -self.shift(0)
+            } else {
+                self.shift(0)
+            };
+            let shifted = Csr::from_rows(&self.rows, m, Some((0, alpha)));
+            krylov::preconditioner(p.preconditioner, &shifted)
+        } else {
+            krylov::preconditioner(p.preconditioner, &a)
+        }
+        .map_err(|e| Error::Solve(format!("cannot build the preconditioner: {e}")))?;
+        let op = Operator {
+            a: &a,
+            bordered: self.bordered,
+            precond,
+        };
+        timings.factorisation = start.elapsed();
+        let start = Instant::now();
+        let out = krylov::solve(&op, &self.rhs, p).map_err(Error::Solve)?;
+        timings.solve = start.elapsed();
+        Ok((out.x, out.iterations))
     }
 
     /// `‖A x − f‖∞ / ‖f‖∞` (absolute when `f = 0`); NaN if `x` is not finite.
@@ -123,7 +261,7 @@ impl LinearSystem {
     /// The bordered solve by deflation at a few rows `r`: the first whose result satisfies the
     /// bordered equations wins. A row fails when `e_r` lies in the range of `A` (its left null
     /// vector vanishes there), which no single fixed choice can rule out.
-    fn solve_bordered(&self) -> Result<Vec<f64>, Error> {
+    fn solve_bordered(&self, timings: &mut SolveTimings) -> Result<Vec<f64>, Error> {
         let m = self.dim() - 1;
         let mut last = Err(Error::Solve("no deflation row was tried".into()));
         let mut tried = Vec::new();
@@ -132,7 +270,7 @@ impl LinearSystem {
                 continue;
             }
             tried.push(r);
-            let x = self.solve_deflated(r);
+            let x = self.solve_deflated(r, timings);
             match &x {
                 Ok(v) if self.relative_residual(v) <= RESIDUAL_LIMIT => return x,
                 _ => last = x,
@@ -161,12 +299,17 @@ impl LinearSystem {
             .map_err(|e| Error::Solve(format!("sparse LU failed (singular matrix?): {e:?}")))
     }
 
-    fn solve_plain(&self) -> Result<Vec<f64>, Error> {
+    fn solve_plain(&self, timings: &mut SolveTimings) -> Result<Vec<f64>, Error> {
         use faer::prelude::*;
         let n = self.dim();
+        let start = Instant::now();
         let lu = self.factor(n, None)?;
+        timings.factorisation += start.elapsed();
+        let start = Instant::now();
         let x = lu.solve(Mat::<f64>::from_fn(n, 1, |i, _| self.rhs[i]));
-        Ok((0..n).map(|i| x[(i, 0)]).collect())
+        let x = (0..n).map(|i| x[(i, 0)]).collect();
+        timings.solve += start.elapsed();
+        Ok(x)
     }
 
     /// The bordered system without its dense border, whose fill would make the LU dense.
@@ -176,15 +319,14 @@ impl LinearSystem {
     /// `p = B⁻¹f + α p_r B⁻¹e_r − μ B⁻¹1`. The two scalars `p_r = e_rᵀp` and `μ` follow from
     /// that identity at row `r` and from `1ᵀp = 0`: a 2×2 system. One sparse LU and three
     /// solves give exactly the bordered solution (in exact arithmetic).
-    fn solve_deflated(&self, r: usize) -> Result<Vec<f64>, Error> {
+    fn solve_deflated(&self, r: usize, timings: &mut SolveTimings) -> Result<Vec<f64>, Error> {
         use faer::prelude::*;
         let m = self.dim() - 1;
-        let alpha = self.rows[r]
-            .iter()
-            .filter(|t| t.0 < m)
-            .fold(0.0f64, |a, t| a.max(t.1.abs()));
-        let alpha = if alpha > 0.0 { alpha } else { 1.0 };
+        let alpha = self.shift(r);
+        let start = Instant::now();
         let lu = self.factor(m, Some((r, alpha)))?;
+        timings.factorisation += start.elapsed();
+        let start = Instant::now();
         let rhs = Mat::<f64>::from_fn(m, 3, |i, c| match c {
             0 => self.rhs[i],
             1 => f64::from(u8::from(i == r)),
@@ -207,6 +349,7 @@ impl LinearSystem {
             .map(|i| z[(i, 0)] + alpha * pr * z[(i, 1)] - mu * z[(i, 2)])
             .collect();
         x.push(mu);
+        timings.solve += start.elapsed();
         Ok(x)
     }
 }
@@ -308,5 +451,131 @@ mod tests {
             bordered: false,
         };
         assert!(s.solve().is_err());
+    }
+
+    /// A non-symmetric 2D five-point operator (diffusion plus upwinded convection) on a
+    /// `k × k` grid with Dirichlet rows folded in.
+    fn convection_2d(k: usize) -> LinearSystem {
+        let id = |i: usize, j: usize| i * k + j;
+        let mut rows = Vec::new();
+        for i in 0..k {
+            for j in 0..k {
+                let mut r = vec![(id(i, j), 4.3)];
+                if i > 0 {
+                    r.push((id(i - 1, j), -1.2));
+                }
+                if i + 1 < k {
+                    r.push((id(i + 1, j), -0.8));
+                }
+                if j > 0 {
+                    r.push((id(i, j - 1), -1.0));
+                }
+                if j + 1 < k {
+                    r.push((id(i, j + 1), -1.0));
+                }
+                r.sort_by_key(|t| t.0);
+                rows.push(r);
+            }
+        }
+        let rhs = (0..k * k).map(|i| ((i as f64) * 0.1).cos()).collect();
+        LinearSystem {
+            rows,
+            rhs,
+            bordered: false,
+        }
+    }
+
+    fn iterative(method: krylov::KrylovMethod, preconditioner: krylov::Preconditioner) -> Solver {
+        Solver::Iterative(krylov::IterativeParams {
+            method,
+            preconditioner,
+            rtol: 1e-12,
+            ..Default::default()
+        })
+    }
+
+    #[test]
+    fn every_krylov_method_and_preconditioner_agrees_with_lu() {
+        use krylov::{KrylovMethod as K, Preconditioner as P};
+        let s = convection_2d(30);
+        let (lu, _) = s.solve().unwrap();
+        let scale = lu.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+        for method in [K::Gmres, K::Bicgstab] {
+            for pre in [P::Amg, P::Ilu0, P::Jacobi, P::None] {
+                let (x, rep, _) = s.solve_with(&iterative(method, pre)).unwrap();
+                assert!(rep.solve_residual <= 1e-11, "{method:?}/{pre:?}: {rep:?}");
+                assert!(rep.iterations.is_some());
+                // Forward error ≤ condition number × residual; this operator is well
+                // conditioned (diagonally dominant), so 1e-9 of the scale is ample.
+                for (a, b) in x.iter().zip(&lu) {
+                    assert!(
+                        (a - b).abs() <= 1e-9 * scale,
+                        "{method:?}/{pre:?}: {a} vs {b}"
+                    );
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn iterative_bordered_solve_matches_the_bordered_equations() {
+        let n = 40;
+        let f = |i: usize| (i as f64 * 0.37).sin() + 0.25;
+        let s = neumann_1d(n, f);
+        let mean = (0..n).map(f).sum::<f64>() / n as f64;
+        for pre in [krylov::Preconditioner::Amg, krylov::Preconditioner::Ilu0] {
+            let (p, rep, _) = s
+                .solve_with(&iterative(krylov::KrylovMethod::Gmres, pre))
+                .unwrap();
+            let mu = rep.multiplier.unwrap();
+            assert!((mu - mean).abs() < 1e-10, "{pre:?}: {mu} vs {mean}");
+            assert!(p.iter().sum::<f64>().abs() < 1e-8, "{pre:?}");
+        }
+    }
+
+    #[test]
+    fn an_iterative_solve_that_does_not_converge_is_an_error_with_the_reason() {
+        let s = convection_2d(30);
+        let solver = Solver::Iterative(krylov::IterativeParams {
+            preconditioner: krylov::Preconditioner::None,
+            max_iter: 3,
+            ..Default::default()
+        });
+        match s.solve_with(&solver) {
+            Err(Error::Solve(m)) => assert!(m.contains("did not converge"), "{m}"),
+            other => panic!("expected a solve error, got {other:?}"),
+        }
+    }
+
+    #[test]
+    fn matrix_market_round_trips_every_value() {
+        let s = convection_2d(3);
+        let mut out = Vec::new();
+        s.write_matrix_market(&mut out).unwrap();
+        let text = String::from_utf8(out).unwrap();
+        let mut lines = text.lines();
+        assert_eq!(
+            lines.next(),
+            Some("%%MatrixMarket matrix coordinate real general")
+        );
+        let nnz: usize = s.rows.iter().map(Vec::len).sum();
+        assert_eq!(lines.next(), Some(format!("9 9 {nnz}").as_str()));
+        let entries: Vec<(usize, usize, f64)> = lines
+            .map(|l| {
+                let v: Vec<&str> = l.split(' ').collect();
+                (
+                    v[0].parse().unwrap(),
+                    v[1].parse().unwrap(),
+                    v[2].parse().unwrap(),
+                )
+            })
+            .collect();
+        let want: Vec<(usize, usize, f64)> = s
+            .rows
+            .iter()
+            .enumerate()
+            .flat_map(|(i, r)| r.iter().map(move |&(j, v)| (i + 1, j + 1, v)))
+            .collect();
+        assert_eq!(entries, want);
     }
 }

@@ -13,7 +13,7 @@ use std::time::{Duration, Instant};
 
 use crate::{
     Assembled, BoundaryTreatment, Discretisation, Error, Evaluation, InteriorScheme, LatticeSpec,
-    Particles, Problem, SchemeContext, Setup, SolveReport, assemble, evaluate_checked,
+    Particles, Problem, SchemeContext, Setup, SolveReport, Solver, assemble, evaluate_checked,
 };
 
 /// Wall-clock time of the phases of one case.
@@ -26,8 +26,14 @@ pub struct Timings {
     pub discretise: Duration,
     /// [`assemble`].
     pub assemble: Duration,
-    /// The sparse LU and the solve.
+    /// The sparse LU and the solve (the sum of the two fields below).
     pub solve: Duration,
+    /// Of [`Timings::solve`]: the factorisation (LU) or the preconditioner (iterative).
+    pub factorisation: Duration,
+    /// Of [`Timings::solve`]: the triangular solves (LU) or the Krylov iterations.
+    pub substitution: Duration,
+    /// Evaluating the errors.
+    pub evaluation: Duration,
 }
 
 impl Timings {
@@ -109,6 +115,18 @@ pub fn run(
     boundary: &dyn BoundaryTreatment,
     interior: &dyn InteriorScheme,
 ) -> Result<Outcome, Failure> {
+    run_with(problem, lattice, re, boundary, interior, &Solver::Lu)
+}
+
+/// [`run`] with the linear solver `solver` instead of sparse LU.
+pub fn run_with(
+    problem: &Problem,
+    lattice: LatticeSpec,
+    re: f64,
+    boundary: &dyn BoundaryTreatment,
+    interior: &dyn InteriorScheme,
+    solver: &Solver,
+) -> Result<Outcome, Failure> {
     let mut timings = Timings::default();
     let start = Instant::now();
     let particles = Particles::lattice(&problem.domain, lattice)?;
@@ -136,16 +154,20 @@ pub fn run(
     timings.assemble = start.elapsed();
 
     let start = Instant::now();
-    let (solution, report) = match assembled.system.solve() {
+    let (solution, report, steps) = match assembled.system.solve_with(solver) {
         Ok(s) => s,
         Err(error) => return Err(Failure { error, diagnostics }),
     };
     timings.solve = start.elapsed();
+    timings.factorisation = steps.factorisation;
+    timings.substitution = steps.solve;
 
+    let start = Instant::now();
     let evaluation = match evaluate_checked(problem, &particles, &assembled, &solution) {
         Ok(e) => e,
         Err(error) => return Err(Failure { error, diagnostics }),
     };
+    timings.evaluation = start.elapsed();
     Ok(Outcome {
         particles,
         ctx,
