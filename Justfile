@@ -41,3 +41,14 @@ lint:
 # Everything CI runs.
 ci:
     bash .ci/run
+
+# The scaling study (not part of `reproduce`): every case of experiments/scaling.toml and
+# scaling-lu.toml as its own process, then paper/perf/scaling.{csv,png,svg} and the fits.
+scaling *args="":
+    cargo build --release
+    python3 paper/perf/scaling.py target/release/bcbench {{args}}
+
+# bcbench's direct solve against SciPy's splu on an exported n = 201 matrix.
+splu:
+    cargo build --release
+    python3 paper/perf/direct_vs_splu.py target/release/bcbench 201

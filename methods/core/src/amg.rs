@@ -12,10 +12,14 @@
 //!   vector); restriction `R = Pᵀ`; coarse matrix `R A P` (Galerkin);
 //! - until [`COARSE_SIZE`] unknowns or fewer, which are solved by dense LU.
 //!
-//! Cycle: one forward Gauss–Seidel sweep before, one backward sweep after the coarse
-//! correction. Everything is sequential in index order: deterministic for any thread count.
+//! Cycle: one forward block Gauss–Seidel sweep before, one backward sweep after the coarse
+//! correction. The blocks are fixed runs of [`BLOCK`] rows, swept in parallel: Gauss–Seidel
+//! inside a block, Jacobi between blocks (a row reads the previous sweep's values outside its
+//! block). The result depends on the blocks, never on the thread count.
 
-use crate::krylov::{Csr, Precond};
+use rayon::prelude::*;
+
+use crate::krylov::{BLOCK, Csr, Precond};
 
 /// Strength threshold.
 const THETA: f64 = 0.08;
@@ -328,24 +332,31 @@ impl Amg {
 }
 
 fn gauss_seidel(a: &Csr, diag: &[usize], b: &[f64], x: &mut [f64], backward: bool) {
-    let sweep = |i: usize, x: &mut [f64]| {
-        let mut s = b[i];
-        for p in a.ptr[i]..a.ptr[i + 1] {
-            if p != diag[i] {
-                s -= a.val[p] * x[a.col[p]];
+    let old = x.to_vec();
+    x.par_chunks_mut(BLOCK).enumerate().for_each(|(k, xb)| {
+        let lo = k * BLOCK;
+        let hi = lo + xb.len();
+        let mut sweep = |i: usize| {
+            let mut s = b[i];
+            for p in a.ptr[i]..a.ptr[i + 1] {
+                let j = a.col[p];
+                if p != diag[i] {
+                    let xj = if (lo..hi).contains(&j) {
+                        xb[j - lo]
+                    } else {
+                        old[j]
+                    };
+                    s -= a.val[p] * xj;
+                }
             }
+            xb[i - lo] = s / a.val[diag[i]];
+        };
+        if backward {
+            (lo..hi).rev().for_each(&mut sweep);
+        } else {
+            (lo..hi).for_each(&mut sweep);
         }
-        x[i] = s / a.val[diag[i]];
-    };
-    if backward {
-        for i in (0..a.n).rev() {
-            sweep(i, x);
-        }
-    } else {
-        for i in 0..a.n {
-            sweep(i, x);
-        }
-    }
+    });
 }
 
 impl Precond for Amg {

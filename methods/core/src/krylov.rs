@@ -1,7 +1,9 @@
 //! Preconditioned Krylov solvers for the global system: BiCGSTAB and restarted GMRES, with an
 //! ILU(0), a Jacobi or an aggregation-AMG preconditioner.
 //!
-//! Every loop is sequential and every sum runs in index order, so an iterative solve is
+//! Work is split over threads only in ways that cannot change a result: matrix products row
+//! by row, vector updates element by element, and every dot product as the in-order sum of
+//! partial sums over fixed blocks of [`BLOCK`] entries. An iterative solve is therefore
 //! bit-identical whatever the thread count.
 //!
 //! # note
@@ -9,7 +11,12 @@
 //! Both Krylov methods are right-preconditioned: the residual they monitor is the true
 //! residual `f − A x`, and they stop when `‖f − A x‖₂ ≤ rtol · ‖f‖₂`.
 
+use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
+
+/// The fixed block of the partial sums of a dot product (and of the block Gauss–Seidel
+/// smoother of [`crate::amg`]): a property of the algorithm, not of the thread count.
+pub(crate) const BLOCK: usize = 4096;
 
 /// The Krylov method of an iterative solve.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
@@ -151,16 +158,21 @@ impl Csr {
         }
     }
 
-    /// `y = A x`.
+    /// `y = A x`, rows in parallel (each row's sum in index order).
     pub fn mul(&self, x: &[f64], y: &mut [f64]) {
-        for (i, yi) in y.iter_mut().enumerate().take(self.n) {
-            let (a, b) = (self.ptr[i], self.ptr[i + 1]);
-            *yi = self.col[a..b]
-                .iter()
-                .zip(&self.val[a..b])
-                .map(|(&j, &v)| v * x[j])
-                .sum();
-        }
+        y[..self.n].par_iter_mut().enumerate().for_each(|(i, yi)| {
+            *yi = self.row_dot(i, x);
+        });
+    }
+
+    /// `Σ_j a_ij x_j` over row `i`, in index order.
+    pub fn row_dot(&self, i: usize, x: &[f64]) -> f64 {
+        let (a, b) = (self.ptr[i], self.ptr[i + 1]);
+        self.col[a..b]
+            .iter()
+            .zip(&self.val[a..b])
+            .map(|(&j, &v)| v * x[j])
+            .sum()
     }
 
     /// Position of each row's diagonal entry; an error names a row without a stored,
@@ -317,8 +329,19 @@ pub(crate) fn preconditioner(kind: Preconditioner, a: &Csr) -> Result<Box<dyn Pr
     })
 }
 
-fn dot(a: &[f64], b: &[f64]) -> f64 {
-    a.iter().zip(b).map(|(x, y)| x * y).sum()
+/// `a · b` as the in-order sum of the partial sums over blocks of [`BLOCK`] entries.
+pub(crate) fn dot(a: &[f64], b: &[f64]) -> f64 {
+    let partial: Vec<f64> = a
+        .par_chunks(BLOCK)
+        .zip(b.par_chunks(BLOCK))
+        .map(|(x, y)| x.iter().zip(y).map(|(p, q)| p * q).sum::<f64>())
+        .collect();
+    partial.iter().sum()
+}
+
+/// `y += c x`, element by element.
+fn axpy(c: f64, x: &[f64], y: &mut [f64]) {
+    y.par_iter_mut().zip(x).for_each(|(yi, xi)| *yi += c * xi);
 }
 
 fn norm(a: &[f64]) -> f64 {
@@ -486,9 +509,7 @@ fn gmres(run: &Run<'_>) -> Result<(Vec<f64>, usize), String> {
             for (j, vj) in basis.iter().enumerate() {
                 let hj = dot(&w, vj);
                 hk[j] = hj;
-                for (wi, vi) in w.iter_mut().zip(vj) {
-                    *wi -= hj * vi;
-                }
+                axpy(-hj, vj, &mut w);
             }
             let hn = norm(&w);
             hk[k + 1] = hn;
@@ -533,9 +554,7 @@ fn gmres(run: &Run<'_>) -> Result<(Vec<f64>, usize), String> {
             y[i] = s / h[i][i];
         }
         for (zj, yj) in zs.iter().zip(&y) {
-            for (xi, zi) in x.iter_mut().zip(zj) {
-                *xi += yj * zi;
-            }
+            axpy(*yj, zj, &mut x);
         }
         op.mul(&x, &mut r);
         for (ri, fi) in r.iter_mut().zip(f) {
