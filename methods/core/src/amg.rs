@@ -71,32 +71,40 @@ fn transpose(a: &Csr, ncols: usize) -> Csr {
 }
 
 /// `A B` for `A` with `a.n` rows and `B` with `ncols` columns; columns sorted in each row.
+/// Rows are computed in parallel, each with its terms summed in the order of `A`'s row: the
+/// same result for any thread count.
 fn product(a: &Csr, b: &Csr, ncols: usize) -> Csr {
-    let mut acc = vec![0.0; ncols];
-    let mut mark = vec![usize::MAX; ncols];
-    let mut ptr = Vec::with_capacity(a.n + 1);
-    let mut col = Vec::new();
-    let mut val = Vec::new();
-    let mut cols: Vec<usize> = Vec::new();
-    ptr.push(0);
-    for i in 0..a.n {
-        cols.clear();
-        for p in a.ptr[i]..a.ptr[i + 1] {
-            let (k, v) = (a.col[p], a.val[p]);
-            for q in b.ptr[k]..b.ptr[k + 1] {
-                let j = b.col[q];
-                if mark[j] != i {
-                    mark[j] = i;
-                    acc[j] = 0.0;
-                    cols.push(j);
+    let rows: Vec<Vec<(usize, f64)>> = (0..a.n)
+        .into_par_iter()
+        .map_init(
+            || (vec![0.0; ncols], vec![usize::MAX; ncols]),
+            |(acc, mark), i| {
+                let mut cols = Vec::new();
+                for p in a.ptr[i]..a.ptr[i + 1] {
+                    let (k, v) = (a.col[p], a.val[p]);
+                    for q in b.ptr[k]..b.ptr[k + 1] {
+                        let j = b.col[q];
+                        if mark[j] != i {
+                            mark[j] = i;
+                            acc[j] = 0.0;
+                            cols.push(j);
+                        }
+                        acc[j] += v * b.val[q];
+                    }
                 }
-                acc[j] += v * b.val[q];
-            }
-        }
-        cols.sort_unstable();
-        for &j in &cols {
+                cols.sort_unstable();
+                cols.into_iter().map(|j| (j, acc[j])).collect()
+            },
+        )
+        .collect();
+    let mut ptr = Vec::with_capacity(a.n + 1);
+    ptr.push(0);
+    let nnz = rows.iter().map(Vec::len).sum();
+    let (mut col, mut val) = (Vec::with_capacity(nnz), Vec::with_capacity(nnz));
+    for r in rows {
+        for (j, v) in r {
             col.push(j);
-            val.push(acc[j]);
+            val.push(v);
         }
         ptr.push(col.len());
     }
@@ -241,17 +249,13 @@ impl DenseLu {
     fn solve(&self, b: &[f64], x: &mut [f64]) {
         let n = self.n;
         for i in 0..n {
-            let mut s = b[self.piv[i]];
-            for j in 0..i {
-                s -= self.lu[i * n + j] * x[j];
-            }
+            let row = &self.lu[i * n..i * n + i];
+            let s = b[self.piv[i]] - row.iter().zip(&x[..i]).map(|(l, v)| l * v).sum::<f64>();
             x[i] = s;
         }
         for i in (0..n).rev() {
-            let mut s = x[i];
-            for j in i + 1..n {
-                s -= self.lu[i * n + j] * x[j];
-            }
+            let row = &self.lu[i * n + i + 1..(i + 1) * n];
+            let s = x[i] - row.iter().zip(&x[i + 1..]).map(|(u, v)| u * v).sum::<f64>();
             x[i] = s / self.lu[i * n + i];
         }
     }
@@ -282,12 +286,12 @@ impl Amg {
                 val: vec![1.0; cur.n],
             };
             let mut s = cur.clone();
-            for i in 0..s.n {
-                let d = cur.val[diag[i]];
+            for (i, &di) in diag.iter().enumerate() {
+                let d = cur.val[di];
                 for q in s.ptr[i]..s.ptr[i + 1] {
                     s.val[q] *= -omega / d;
                 }
-                s.val[diag[i]] += 1.0;
+                s.val[di] += 1.0;
             }
             let p = product(&s, &p0, nc);
             let r = transpose(&p, nc);
