@@ -10,7 +10,9 @@
 use std::collections::BTreeMap;
 use std::fmt;
 
-use bcbench_core::{BoundaryPlugin, BoundaryTreatment, InteriorPlugin, InteriorScheme, PluginInfo};
+use bcbench_core::{
+    BoundaryPlugin, BoundaryTreatment, InteriorPlugin, InteriorScheme, Plugin, PluginInfo,
+};
 
 /// Which plugin API a plugin implements.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash)]
@@ -175,26 +177,51 @@ where
     Ok((params, resolved))
 }
 
-fn build_boundary<P: BoundaryPlugin>(
+/// Parses and resolves the parameters of `P`, then builds it and boxes it by `boxed`.
+fn build_plugin<P: Plugin, T: ?Sized>(
     input: ParamsInput<'_>,
-) -> Result<Built<dyn BoundaryTreatment>, BuildError> {
+    boxed: fn(P) -> Box<T>,
+) -> Result<Built<T>, BuildError> {
     let (params, resolved) = params_from::<P::Params>(input)?;
     let plugin = P::from_params(params).map_err(BuildError::Rejected)?;
     Ok(Built {
-        plugin: Box::new(plugin),
+        plugin: boxed(plugin),
         params: resolved,
     })
+}
+
+fn build_boundary<P: BoundaryPlugin>(
+    input: ParamsInput<'_>,
+) -> Result<Built<dyn BoundaryTreatment>, BuildError> {
+    build_plugin::<P, _>(input, |p| Box::new(p))
 }
 
 fn build_interior<P: InteriorPlugin>(
     input: ParamsInput<'_>,
 ) -> Result<Built<dyn InteriorScheme>, BuildError> {
-    let (params, resolved) = params_from::<P::Params>(input)?;
-    let plugin = P::from_params(params).map_err(BuildError::Rejected)?;
-    Ok(Built {
-        plugin: Box::new(plugin),
-        params: resolved,
-    })
+    build_plugin::<P, _>(input, |p| Box::new(p))
+}
+
+/// Adds `P` to the plugins of one kind, refusing a second plugin of the same name.
+fn insert<P: Plugin, T: ?Sized>(
+    map: &mut BTreeMap<&'static str, Entry<T>>,
+    kind: PluginKind,
+    build: Constructor<T>,
+) -> Result<(), RegistryError> {
+    let name = P::INFO.name;
+    if map.contains_key(name) {
+        return Err(RegistryError::Duplicate {
+            kind,
+            name: name.into(),
+        });
+    }
+    let entry = Entry {
+        info: P::INFO,
+        build,
+        valid_keys: keys_of::<P::Params>(),
+    };
+    map.insert(name, entry);
+    Ok(())
 }
 
 impl Registry {
@@ -215,38 +242,20 @@ impl Registry {
 
     /// Registers a boundary treatment under `P::INFO.name`.
     pub fn add_boundary<P: BoundaryPlugin>(&mut self) -> Result<(), RegistryError> {
-        let name = P::INFO.name;
-        if self.boundary.contains_key(name) {
-            return Err(RegistryError::Duplicate {
-                kind: PluginKind::Boundary,
-                name: name.into(),
-            });
-        }
-        let entry = Entry {
-            info: P::INFO,
-            build: build_boundary::<P>,
-            valid_keys: keys_of::<P::Params>(),
-        };
-        self.boundary.insert(name, entry);
-        Ok(())
+        insert::<P, _>(
+            &mut self.boundary,
+            PluginKind::Boundary,
+            build_boundary::<P>,
+        )
     }
 
     /// Registers an interior scheme under `P::INFO.name`.
     pub fn add_interior<P: InteriorPlugin>(&mut self) -> Result<(), RegistryError> {
-        let name = P::INFO.name;
-        if self.interior.contains_key(name) {
-            return Err(RegistryError::Duplicate {
-                kind: PluginKind::Interior,
-                name: name.into(),
-            });
-        }
-        let entry = Entry {
-            info: P::INFO,
-            build: build_interior::<P>,
-            valid_keys: keys_of::<P::Params>(),
-        };
-        self.interior.insert(name, entry);
-        Ok(())
+        insert::<P, _>(
+            &mut self.interior,
+            PluginKind::Interior,
+            build_interior::<P>,
+        )
     }
 
     /// Every registered plugin, boundary treatments first, each kind in name order.
@@ -316,12 +325,7 @@ impl Registry {
         name: &str,
         params: &toml::Table,
     ) -> Result<Built<dyn BoundaryTreatment>, RegistryError> {
-        let entry = self
-            .boundary
-            .get(name)
-            .ok_or_else(|| self.unknown(PluginKind::Boundary, name))?;
-        (entry.build)(ParamsInput::Table(params))
-            .map_err(|e| self.convert(PluginKind::Boundary, name, e))
+        self.build(&self.boundary, PluginKind::Boundary, name, params)
     }
 
     /// Builds the interior scheme `name` from `params` (an empty table means defaults).
@@ -330,12 +334,19 @@ impl Registry {
         name: &str,
         params: &toml::Table,
     ) -> Result<Built<dyn InteriorScheme>, RegistryError> {
-        let entry = self
-            .interior
-            .get(name)
-            .ok_or_else(|| self.unknown(PluginKind::Interior, name))?;
-        (entry.build)(ParamsInput::Table(params))
-            .map_err(|e| self.convert(PluginKind::Interior, name, e))
+        self.build(&self.interior, PluginKind::Interior, name, params)
+    }
+
+    /// Builds the plugin `name` of one kind from `params`.
+    fn build<T: ?Sized>(
+        &self,
+        map: &BTreeMap<&'static str, Entry<T>>,
+        kind: PluginKind,
+        name: &str,
+        params: &toml::Table,
+    ) -> Result<Built<T>, RegistryError> {
+        let entry = map.get(name).ok_or_else(|| self.unknown(kind, name))?;
+        (entry.build)(ParamsInput::Table(params)).map_err(|e| self.convert(kind, name, e))
     }
 
     /// Checks manifest parameters whose errors carry spans; the plugin must be registered.
@@ -417,17 +428,11 @@ mod tests {
         }
     }
 
-    impl Plugin for Wall {
-        const INFO: PluginInfo = PluginInfo {
-            name: "wall",
-            summary: "test",
-            reference: "none",
-        };
-        type Params = ();
-        fn from_params(_: ()) -> Result<Self, Error> {
-            Ok(Self)
-        }
-    }
+    bcbench_core::validated_plugin!(Wall {
+        name: "wall",
+        summary: "test",
+        reference: "none",
+    });
 
     fn registry() -> Registry {
         let mut r = Registry::new("test");

@@ -1,12 +1,13 @@
 //! Dummy particles with Adami's pressure: a kernel average of extrapolated fluid pressures.
 
 use bcbench_core::{
-    Affine, BoundaryProbe, BoundaryTreatment, Capabilities, CellList, Discretisation, Error, Ghost,
-    NodeRef, Particles, Plugin, PluginInfo, Setup, Vec2,
+    Affine, BoundaryTreatment, Capabilities, CellList, Discretisation, Error, Ghost, Plugin, Setup,
+    Vec2,
 };
 
 use crate::AdamiParams;
-use crate::wall::{Datum, boundary_datum, dummy_sites, foot, wendland};
+use bcbench_wall_sites::fit::shepard;
+use bcbench_wall_sites::{Datum, dummy_sites, probes, site_datum};
 
 /// The dummy-particle wall of Adami, Hu & Adams (2012). See the crate documentation.
 #[derive(Debug, Clone, Default)]
@@ -14,61 +15,38 @@ pub struct Adami {
     params: AdamiParams,
 }
 
-impl Plugin for Adami {
-    const INFO: PluginInfo = PluginInfo {
-        name: "adami",
-        summary: "dummy particles: kernel average of fluid pressures extrapolated with the Neumann datum",
-        reference: "Adami, Hu & Adams, J. Comput. Phys. 231 (2012) 7057-7075, doi:10.1016/j.jcp.2012.05.005",
-    };
-    type Params = AdamiParams;
-
-    fn from_params(params: AdamiParams) -> Result<Self, Error> {
-        params.validate()?;
-        Ok(Self { params })
-    }
-}
+bcbench_core::validated_plugin!(Adami(AdamiParams) {
+    name: "adami",
+    summary: "dummy particles: kernel average of fluid pressures extrapolated with the Neumann datum",
+    reference: "Adami, Hu & Adams, J. Comput. Phys. 231 (2012) 7057-7075, doi:10.1016/j.jcp.2012.05.005",
+});
 
 /// The kernel average of the fluid pressures around `x`, each extrapolated to `x` with
-/// `gradient` (Eq. 27 with `∇p` for the momentum term), as an affine function of the fluid
-/// unknowns. `None` when no fluid particle lies inside the kernel.
-pub(crate) fn extrapolated_average(
+/// `gradient` (Eq. 27 with `∇p` for the momentum term): the Shepard weights `c_f = W_f / Σ W`
+/// and the constant `Σ_f c_f g · (x − x_f)`, as an affine function of the fluid unknowns.
+/// `None` when no fluid particle lies inside the kernel.
+fn extrapolated_average(
     cells: &CellList,
-    particles: &Particles,
     x: Vec2,
     gradient: Vec2,
     radius: f64,
     near: &mut Vec<usize>,
 ) -> Option<Affine> {
-    cells.within(x, radius, near);
-    let mut sum = 0.0;
-    let mut value = Affine::default();
-    for &f in near.iter() {
-        let xf = particles.positions[f];
-        let w = wendland((x - xf).norm(), radius);
-        if w > 0.0 {
-            sum += w;
-            value.terms.push((NodeRef::Fluid(f), w));
-            value.constant += w * gradient.dot(&(x - xf));
-        }
-    }
-    if sum <= 0.0 {
-        return None;
-    }
-    for t in &mut value.terms {
-        t.1 /= sum;
-    }
-    value.constant /= sum;
-    Some(value)
+    let w = shepard(cells, x, radius, near)?;
+    let pts = cells.points();
+    let constant = w
+        .terms
+        .iter()
+        .map(|&(f, c)| c * gradient.dot(&(x - pts[f])))
+        .sum();
+    Some(w.affine(1.0, constant))
 }
 
 impl BoundaryTreatment for Adami {
     fn capabilities(&self) -> Capabilities {
         // Concave corners are untested: the mirror rules and the dummy averages near a notch
         // have not been measured, so they are not declared.
-        Capabilities {
-            concave_corners: false,
-            ..Capabilities::default()
-        }
+        Capabilities::CONVEX
     }
 
     fn discretise(&self, setup: &Setup<'_>) -> Result<Discretisation, Error> {
@@ -82,27 +60,24 @@ impl BoundaryTreatment for Adami {
         let (mut vertex_feet, mut dirichlet) = (0usize, 0usize);
 
         for x in dummy_sites(problem, particles, setup.ctx.re) {
-            let foot = foot(problem, x, dr);
+            let foot = site_datum(problem, x, dr);
             vertex_feet += usize::from(foot.vertex);
             let value = match foot.datum {
                 Datum::Dirichlet { value } => {
                     dirichlet += 1;
-                    Affine {
-                        terms: Vec::new(),
-                        constant: value,
-                    }
+                    Affine::constant(value)
                 }
-                Datum::Neumann { gradient } => {
-                    extrapolated_average(&cells, particles, x, gradient, radius, &mut near)
-                        .ok_or_else(|| Error::Unsupported {
-                            treatment: Self::INFO.name.into(),
-                            message: format!(
-                                "dummy at ({:.6}, {:.6}) has no fluid particle within the \
+                Datum::Neumann { gradient } => extrapolated_average(
+                    &cells, x, gradient, radius, &mut near,
+                )
+                .ok_or_else(|| Error::Unsupported {
+                    treatment: Self::INFO.name.into(),
+                    message: format!(
+                        "dummy at ({:.6}, {:.6}) has no fluid particle within the \
                                  kernel radius {radius:.4e}",
-                                x.x, x.y
-                            ),
-                        })?
-                }
+                        x.x, x.y
+                    ),
+                })?,
             };
             disc.ghosts.push(Ghost {
                 position: x,
@@ -111,30 +86,12 @@ impl BoundaryTreatment for Adami {
             });
         }
 
-        // Wall pressure: the same average at the boundary point, or the Dirichlet value.
-        for b in problem.domain.sample_boundary(dr) {
-            let value = match boundary_datum(problem, &b) {
-                Datum::Dirichlet { value } => Affine {
-                    terms: Vec::new(),
-                    constant: value,
-                },
-                Datum::Neumann { gradient } => {
-                    match extrapolated_average(
-                        &cells, particles, b.position, gradient, radius, &mut near,
-                    ) {
-                        Some(v) => v,
-                        // A boundary point with no fluid in reach (a sharp corner on a coarse
-                        // lattice) has no pressure to report.
-                        None => continue,
-                    }
-                }
-            };
-            disc.probes.push(BoundaryProbe {
-                position: b.position,
-                arc_length: b.arc_length,
-                value,
-            });
-        }
+        // Wall pressure: the same average at the boundary point, or the Dirichlet value. A
+        // boundary point with no fluid in reach (a sharp corner on a coarse lattice) has no
+        // pressure to report.
+        (disc.probes, _) = probes(problem, dr, |b, gradient| {
+            extrapolated_average(&cells, b.position, gradient, radius, &mut near)
+        });
         disc.diagnostics = vec![
             ("dummies".into(), disc.ghosts.len() as f64),
             ("dummies_at_vertices".into(), vertex_feet as f64),
