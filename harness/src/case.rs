@@ -9,8 +9,8 @@
 use std::sync::Arc;
 
 use bcbench_core::{
-    ConditionKind, Domain, Error, ExactSolution, Expression, GeometryError, Particles, Problem,
-    TaylorGreen, Vec2, shapes,
+    ConditionKind, Domain, Error, ExactSolution, Expression, GeometryError, Layout, Particles,
+    Problem, TaylorGreen, Vec2, shapes,
 };
 use serde::{Deserialize, Serialize};
 
@@ -284,6 +284,10 @@ impl Resolution {
 }
 
 /// How the fluid particles are laid, apart from the resolution and the seed.
+///
+/// The layout and the offset are left out of the serialized form when they hold their
+/// defaults, so that the canonical form (and the case id) of a case that does not use them is
+/// what it was before they existed.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct ParticleSpec {
     /// Support radius in units of `dr`: `r_e = re_factor · dr` (paper: 2.1).
@@ -292,6 +296,22 @@ pub struct ParticleSpec {
     pub noise: f64,
     /// Lattice sites closer than `clearance · dr` to the boundary get no particle.
     pub clearance: f64,
+    /// Where the lattice sites sit (default vertex-centred: on the bounding box's walls).
+    #[serde(default, skip_serializing_if = "is_default_layout")]
+    pub layout: Layout,
+    /// Shift of the lattice in units of `dr` (default none).
+    #[serde(default, skip_serializing_if = "is_zero_offset")]
+    pub offset: [f64; 2],
+}
+
+fn is_default_layout(l: &Layout) -> bool {
+    *l == Layout::default()
+}
+
+/// Only `+0.0` counts as no offset: a `-0.0` written in a manifest is kept, since it is
+/// another input even if it lays the same lattice.
+fn is_zero_offset(o: &[f64; 2]) -> bool {
+    o.iter().all(|f| f.to_bits() == 0)
 }
 
 impl Default for ParticleSpec {
@@ -300,6 +320,25 @@ impl Default for ParticleSpec {
             re_factor: 2.1,
             noise: 0.0,
             clearance: 0.5,
+            layout: Layout::default(),
+            offset: [0.0, 0.0],
+        }
+    }
+}
+
+impl ParticleSpec {
+    /// The layout and the offset as text: `vertex-centred`, or with a non-zero offset
+    /// `cell-centred+(0.25,0.5)`, for tables.
+    pub fn describe_lattice(&self) -> String {
+        if is_zero_offset(&self.offset) {
+            self.layout.as_str().to_string()
+        } else {
+            format!(
+                "{}+({},{})",
+                self.layout.as_str(),
+                self.offset[0],
+                self.offset[1]
+            )
         }
     }
 }
@@ -426,6 +465,32 @@ mod tests {
         assert_eq!(a.canonical(&p, &p, false), b.canonical(&p, &p, false));
         let q = serde_json::json!({ "alpha": 1.0 });
         assert_ne!(a.canonical(&p, &p, true), a.canonical(&q, &p, true));
+    }
+
+    #[test]
+    fn default_layout_and_offset_leave_the_canonical_form_unchanged() {
+        let p = serde_json::json!({});
+        let a = case();
+        let text = a.canonical(&p, &p, true);
+        assert!(
+            !text.contains("layout") && !text.contains("offset"),
+            "{text}"
+        );
+        assert_eq!(
+            serde_json::to_value(a.particles).unwrap(),
+            serde_json::json!({ "re_factor": 2.1, "noise": 0.0, "clearance": 0.5 })
+        );
+        let mut b = case();
+        b.particles.layout = Layout::CellCentred;
+        assert_ne!(text, b.canonical(&p, &p, true));
+        let mut c = case();
+        c.particles.offset = [0.25, 0.0];
+        let text_c = c.canonical(&p, &p, true);
+        assert!(text_c.contains("\"offset\":[0.25,0.0]"), "{text_c}");
+        assert_eq!(c.particles.describe_lattice(), "vertex-centred+(0.25,0)");
+        let back: ParticleSpec =
+            serde_json::from_value(serde_json::to_value(c.particles).unwrap()).unwrap();
+        assert_eq!(back, c.particles);
     }
 
     #[test]

@@ -82,6 +82,12 @@ pub struct RunRecord {
     pub noise: f64,
     /// Wall clearance of the lattice in units of `dr`.
     pub clearance: f64,
+    /// Lattice layout: `vertex-centred` or `cell-centred`.
+    pub layout: String,
+    /// Lattice offset along `x`, in units of `dr`.
+    pub offset_x: f64,
+    /// Lattice offset along `y`, in units of `dr`.
+    pub offset_y: f64,
     /// Perturbation seed.
     pub seed: u64,
     /// Unknowns of the discretisation (the pure-Neumann border excluded).

@@ -180,6 +180,9 @@ fn blank_record(
         re_factor: case.particles.re_factor,
         noise: case.particles.noise,
         clearance: case.particles.clearance,
+        layout: case.particles.layout.as_str().to_string(),
+        offset_x: case.particles.offset[0],
+        offset_y: case.particles.offset[1],
         seed: case.seed,
         host: prov.host.clone(),
         slurm_job_id: prov.slurm_job_id.clone(),
@@ -215,6 +218,8 @@ fn execute(
         clearance: case.particles.clearance,
         noise: case.particles.noise,
         seed: case.seed,
+        layout: case.particles.layout,
+        offset: case.particles.offset,
     };
     let re = case.particles.re_factor * dr;
     let out = pipeline::run(&problem, spec, re, &*boundary.plugin, &*interior.plugin).map_err(

@@ -10,5 +10,6 @@ mod end_to_end;
 mod failures;
 mod faults;
 mod fuzz;
+mod layouts;
 mod manifest_errors;
 mod shard;

@@ -20,6 +20,9 @@
 //! noise = 0.0                        # in units of dr
 //! seeds = [0]                        # or { count = 50, first = 1 }
 //! clearance = 0.5
+//! layout = "vertex-centred"          # or "cell-centred", or both: ["vertex-centred", "cell-centred"]
+//! offset = [0, 0]                    # lattice shift in units of dr, a list of them,
+//!                                    # or { random = 20, seed = 1 } (seeded, in [0, 1)²)
 //!
 //! [[method]]
 //! boundary = "vpm"
@@ -33,7 +36,8 @@
 //! what would be valid.
 //!
 //! # note
-//! Cases are ordered problems × resolutions × seeds × methods, in manifest order.
+//! Cases are ordered problems × resolutions × layouts × offsets × seeds × methods, in
+//! manifest order.
 
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
@@ -103,8 +107,13 @@ pub struct Manifest {
     pub problems: Vec<Arc<ProblemSpec>>,
     /// The resolutions, in manifest order.
     pub resolutions: Vec<Resolution>,
-    /// The particle layout.
+    /// The particle layout; its `layout` and `offset` are the defaults, the cases take theirs
+    /// from [`Manifest::layouts`] and [`Manifest::offsets`].
     pub particles: ParticleSpec,
+    /// The lattice layouts, in manifest order.
+    pub layouts: Vec<bcbench_core::Layout>,
+    /// The lattice offsets in units of `dr`, in manifest order (random ones expanded).
+    pub offsets: Vec<[f64; 2]>,
     /// The perturbation seeds.
     pub seeds: Vec<u64>,
     /// The method pairs, in manifest order.
@@ -175,7 +184,7 @@ impl Manifest {
             problems.push(Arc::new(p));
         }
         let particles_node = root.require("particles", "a [particles] table with `n` or `dr`")?;
-        let (resolutions, particles, seeds) = particles(&particles_node, &problems)?;
+        let lattice = particles(&particles_node, &problems)?;
         let methods_node = root.require("method", "one or more [[method]] tables")?;
         let mut methods: Vec<Arc<MethodSpec>> = Vec::new();
         for node in tables(&methods_node, "[[method]]")? {
@@ -192,28 +201,40 @@ impl Manifest {
             file: file.to_path_buf(),
             experiment,
             problems,
-            resolutions,
-            particles,
-            seeds,
+            resolutions: lattice.resolutions,
+            particles: lattice.spec,
+            layouts: lattice.layouts,
+            offsets: lattice.offsets,
+            seeds: lattice.seeds,
             methods,
         })
     }
 
-    /// Every case: problems × resolutions × seeds × methods, in that nesting order.
+    /// Every case: problems × resolutions × layouts × offsets × seeds × methods, in that
+    /// nesting order.
     pub fn cases(&self) -> Vec<Case> {
         let mut out = Vec::new();
         for problem in &self.problems {
             for resolution in &self.resolutions {
-                for &seed in &self.seeds {
-                    for method in &self.methods {
-                        out.push(Case {
-                            experiment: self.experiment.name.clone(),
-                            problem: Arc::clone(problem),
-                            resolution: *resolution,
-                            particles: self.particles,
-                            seed,
-                            method: Arc::clone(method),
-                        });
+                for &layout in &self.layouts {
+                    for &offset in &self.offsets {
+                        let particles = ParticleSpec {
+                            layout,
+                            offset,
+                            ..self.particles
+                        };
+                        for &seed in &self.seeds {
+                            for method in &self.methods {
+                                out.push(Case {
+                                    experiment: self.experiment.name.clone(),
+                                    problem: Arc::clone(problem),
+                                    resolution: *resolution,
+                                    particles,
+                                    seed,
+                                    method: Arc::clone(method),
+                                });
+                            }
+                        }
                     }
                 }
             }

@@ -1,13 +1,21 @@
-//! The `[particles]` table: resolutions, support radius, perturbation, seeds, clearance.
+//! The `[particles]` table: resolutions, support radius, perturbation, seeds, clearance,
+//! lattice layouts and offsets.
 
 use std::sync::Arc;
 
-use bcbench_core::Particles;
+use bcbench_core::{Layout, MAX_OFFSET, Particles, SplitMix64};
 
-use crate::document::Node;
+use crate::document::{Node, list};
 use crate::{ManifestError, ParticleSpec, ProblemSpec, Resolution};
 
-pub(super) type ParticleTables = (Vec<Resolution>, ParticleSpec, Vec<u64>);
+/// What the `[particles]` table expands to.
+pub(super) struct ParticleTables {
+    pub resolutions: Vec<Resolution>,
+    pub spec: ParticleSpec,
+    pub seeds: Vec<u64>,
+    pub layouts: Vec<Layout>,
+    pub offsets: Vec<[f64; 2]>,
+}
 
 /// Reads the table; every resolution is checked against every problem's lattice size (see
 /// [`Particles::lattice_size`]), so that one too fine is refused here rather than when the
@@ -16,7 +24,16 @@ pub(super) fn particles(
     node: &Node<'_, '_>,
     problems: &[Arc<ProblemSpec>],
 ) -> Result<ParticleTables, ManifestError> {
-    let t = node.as_table(&["n", "dr", "re_factor", "noise", "seeds", "clearance"])?;
+    let t = node.as_table(&[
+        "n",
+        "dr",
+        "re_factor",
+        "noise",
+        "seeds",
+        "clearance",
+        "layout",
+        "offset",
+    ])?;
     let resolutions = match (t.get("n"), t.get("dr")) {
         (Some(_), Some(dr)) => {
             return Err(dr.error("give either `n` or `dr`, not both".into()));
@@ -105,7 +122,101 @@ pub(super) fn particles(
         None => vec![0],
         Some(s) => seeds(&s)?,
     };
-    Ok((resolutions, spec, seeds))
+    let layouts = match t.get("layout") {
+        None => vec![Layout::default()],
+        Some(l) => layouts(&l)?,
+    };
+    let offsets = match t.get("offset") {
+        None => vec![[0.0, 0.0]],
+        Some(o) => offsets(&o)?,
+    };
+    Ok(ParticleTables {
+        resolutions,
+        spec,
+        seeds,
+        layouts,
+        offsets,
+    })
+}
+
+/// `"cell-centred"` or a list of layouts.
+fn layouts(node: &Node<'_, '_>) -> Result<Vec<Layout>, ManifestError> {
+    let names: Vec<&str> = Layout::ALL.iter().map(|l| l.as_str()).collect();
+    let expected = format!("a layout ({}) or a list of them", list(&names));
+    let mut out = Vec::new();
+    for item in number_list(node, &expected)? {
+        let name = item.as_str(&expected)?;
+        let Some(layout) = Layout::from_name(name) else {
+            return Err(item.error(format!(
+                "unknown layout `{name}`; valid layouts: {}",
+                list(&names)
+            )));
+        };
+        if out.contains(&layout) {
+            return Err(item.error(format!("layout `{name}` is listed twice")));
+        }
+        out.push(layout);
+    }
+    Ok(out)
+}
+
+/// `[fx, fy]`, a list of such pairs, or `{ random = N, seed = S }`: `N` offsets drawn
+/// uniformly from `[0, 1)²` by [`SplitMix64`] seeded with `S` (`fx` then `fy`, offset by
+/// offset), the same on every machine.
+fn offsets(node: &Node<'_, '_>) -> Result<Vec<[f64; 2]>, ManifestError> {
+    if node.is_table() {
+        let t = node.as_table(&["random", "seed"])?;
+        let count = t
+            .require("random", "the number of random offsets (1 to 10000)")?
+            .as_integer(1, 10_000)?;
+        let seed = match t.get("seed") {
+            Some(s) => s.as_integer(0, i64::MAX)? as u64,
+            None => 0,
+        };
+        let mut rng = SplitMix64::new(seed);
+        return Ok((0..count)
+            .map(|_| {
+                let fx = rng.next_f64();
+                [fx, rng.next_f64()]
+            })
+            .collect());
+    }
+    let expected = "an offset [fx, fy] in units of dr, a list of them, or \
+                    { random = 20, seed = 1 }";
+    let items = node.as_array(expected)?;
+    let pairs = if items.first().is_some_and(|i| i.is_array()) {
+        items
+    } else {
+        vec![node.clone()]
+    };
+    let mut out: Vec<[f64; 2]> = Vec::new();
+    for pair in &pairs {
+        let v = pair.as_array(expected)?;
+        if v.len() != 2 {
+            return Err(pair.error(format!(
+                "an offset has two components [fx, fy], got {}",
+                v.len()
+            )));
+        }
+        let mut o = [0.0; 2];
+        for (slot, item) in o.iter_mut().zip(&v) {
+            *slot = item.as_number()?;
+            if !(slot.abs() <= MAX_OFFSET) {
+                return Err(item.error(format!(
+                    "an offset component must lie in [-{MAX_OFFSET}, {MAX_OFFSET}] (units of \
+                     dr), got {slot}"
+                )));
+            }
+        }
+        if out
+            .iter()
+            .any(|p| p[0].to_bits() == o[0].to_bits() && p[1].to_bits() == o[1].to_bits())
+        {
+            return Err(pair.error(format!("offset {o:?} is listed twice")));
+        }
+        out.push(o);
+    }
+    Ok(out)
 }
 
 /// Rejects a resolution whose lattice is too large (or not finite) on one of the problems.

@@ -335,7 +335,7 @@ mod tests {
         let v = serde_json::to_value(sample()).unwrap();
         let mut keys: Vec<&str> = v.as_object().unwrap().keys().map(String::as_str).collect();
         let mut names: Vec<&str> = RunRecord::COLUMNS.iter().map(|c| c.name).collect();
-        assert_eq!(names.len(), 38);
+        assert_eq!(names.len(), 41);
         assert_eq!(names[..3], ["experiment", "case_id", "series_id"]);
         keys.sort_unstable();
         names.sort_unstable();
@@ -349,6 +349,8 @@ mod tests {
         assert_eq!(kind("seed"), ("u64", false));
         assert_eq!(kind("l2"), ("f64", true));
         assert_eq!(kind("noise"), ("f64", false));
+        assert_eq!(kind("layout"), ("str", false));
+        assert_eq!(kind("offset_x"), ("f64", false));
         assert_eq!(kind("status"), ("status", false));
         assert_eq!(kind("diagnostics"), ("json", false));
         let case_id = RunRecord::COLUMNS[1].description();

@@ -26,7 +26,7 @@ pub use geometry::{Arc, BoundaryPoint, Domain, Nearest, Piece, Segment, Vertex, 
 pub use linsolve::{LinearSystem, SolveReport};
 pub use metrics::{ErrorNorms, convergence_orders, global_order, relative_errors};
 pub use neighbours::CellList;
-pub use particles::{LatticeSpec, MAX_LATTICE_SITES, Particles};
+pub use particles::{LatticeSpec, Layout, MAX_LATTICE_SITES, MAX_OFFSET, Particles};
 pub use plugin::{BoundaryPlugin, Capabilities, InteriorPlugin, Plugin, PluginInfo};
 pub use problem::{BoundaryCondition, ConditionKind, Problem};
 pub use rng::SplitMix64;

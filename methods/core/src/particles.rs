@@ -1,4 +1,12 @@
 //! Fluid particles: the regular lattice and its seeded random perturbation.
+//!
+//! The lattice is `origin + dr (i, j)`. Its origin is the lower-left corner of the domain's
+//! bounding box, moved by the [`Layout`] and by the spec's `offset` (both in units of `dr`):
+//!
+//! - [`Layout::VertexCentred`] (the default): sites on the box's walls, where they are then
+//!   removed, so the first fluid row of a lattice-aligned wall lies one spacing inside it;
+//! - [`Layout::CellCentred`]: sites at `x0 + (i + ½) dr`, so a lattice-aligned wall lies half
+//!   a spacing outside the outermost row (the layout mirror and ghost methods are built for).
 
 use crate::{Domain, Error, SplitMix64, Vec2};
 
@@ -6,6 +14,49 @@ use crate::{Domain, Error, SplitMix64, Vec2};
 /// 5·10⁷, tens of millions of fluid particles, far beyond what the sparse LU of one case can
 /// factorise in memory.
 pub const MAX_LATTICE_SITES: usize = 50_000_000;
+
+/// Where the lattice sites sit relative to the domain's bounding box.
+#[derive(
+    Debug, Clone, Copy, Default, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize,
+)]
+#[serde(rename_all = "kebab-case")]
+pub enum Layout {
+    /// Sites at `x0 + i dr`: on the walls of the bounding box (removed there).
+    #[default]
+    VertexCentred,
+    /// Sites at `x0 + (i + ½) dr`: half a spacing inside the walls of the bounding box.
+    CellCentred,
+}
+
+impl Layout {
+    /// Both layouts, the default first.
+    pub const ALL: [Layout; 2] = [Layout::VertexCentred, Layout::CellCentred];
+
+    /// The name used in manifests and tables: `vertex-centred`, `cell-centred`.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Self::VertexCentred => "vertex-centred",
+            Self::CellCentred => "cell-centred",
+        }
+    }
+
+    /// The layout named `name` ([`Layout::as_str`]).
+    pub fn from_name(name: &str) -> Option<Self> {
+        Self::ALL.into_iter().find(|l| l.as_str() == name)
+    }
+
+    /// The shift of the sites from the bounding box's corner, in units of `dr`.
+    pub fn shift(self) -> f64 {
+        match self {
+            Self::VertexCentred => 0.0,
+            Self::CellCentred => 0.5,
+        }
+    }
+}
+
+/// The largest lattice offset accepted, in units of `dr`: the lattice is periodic in the
+/// offset, so a shift of more than one spacing adds nothing.
+pub const MAX_OFFSET: f64 = 1.0;
 
 /// How to lay the fluid particles.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -20,18 +71,42 @@ pub struct LatticeSpec {
     pub noise: f64,
     /// Seed of the perturbation.
     pub seed: u64,
+    /// Where the sites sit relative to the bounding box. Default [`Layout::VertexCentred`].
+    pub layout: Layout,
+    /// A further shift of the whole lattice, in units of `dr`, each component in
+    /// `[−MAX_OFFSET, MAX_OFFSET]`. Default `[0, 0]`.
+    pub offset: [f64; 2],
 }
 
 impl LatticeSpec {
-    /// A regular lattice of spacing `dr` (no noise, clearance 0.5).
+    /// A regular lattice of spacing `dr` (no noise, clearance 0.5, vertex-centred, no offset).
     pub fn regular(dr: f64) -> Self {
         Self {
             dr,
             clearance: 0.5,
             noise: 0.0,
             seed: 0,
+            layout: Layout::VertexCentred,
+            offset: [0.0, 0.0],
         }
     }
+
+    /// The lattice origin for a domain whose bounding box starts at `lo`:
+    /// `lo + dr (shift + offset)`, which is `lo` itself for the default layout.
+    pub fn origin(&self, lo: Vec2) -> Vec2 {
+        let shift = self.layout.shift();
+        lo + Vec2::new(
+            (shift + self.offset[0]) * self.dr,
+            (shift + self.offset[1]) * self.dr,
+        )
+    }
+}
+
+/// The indices `k` with `lo <= origin + k dr <= hi`, up to `1e-9 dr`.
+fn site_range(lo: f64, hi: f64, origin: f64, dr: f64) -> std::ops::RangeInclusive<i64> {
+    let first = ((lo - origin) / dr - 1e-9).ceil() as i64;
+    let last = ((hi - origin) / dr + 1e-9).floor() as i64;
+    first..=last
 }
 
 /// The fluid particles of one case.
@@ -39,8 +114,8 @@ impl LatticeSpec {
 pub struct Particles {
     /// Spacing `dr`.
     pub dr: f64,
-    /// Lattice origin: the lower-left corner of the domain's bounding box, so that straight
-    /// walls along the box carry lattice nodes.
+    /// Lattice origin ([`LatticeSpec::origin`]): for the default layout the lower-left corner
+    /// of the domain's bounding box, so that straight walls along the box carry lattice nodes.
     pub origin: Vec2,
     /// Positions, in lattice order (row by row, `y` then `x`).
     pub positions: Vec<Vec2>,
@@ -52,6 +127,10 @@ pub struct Particles {
 
 impl Particles {
     /// Lays particles on the lattice `origin + dr (i, j)` inside `domain`, then perturbs them.
+    ///
+    /// A site counts as on the wall within `1e-9 dr` of it, and as at the clearance distance
+    /// within `1e-9 dr` of it (kept), so that rows at exactly half a spacing from a wall (the
+    /// cell-centred layout) do not depend on round-off.
     ///
     /// Deterministic: the draws are taken in lattice order from one [`SplitMix64`] stream.
     pub fn lattice(domain: &Domain, spec: LatticeSpec) -> Result<Self, Error> {
@@ -76,19 +155,24 @@ impl Particles {
                 ),
             });
         }
-        let lo = domain.bbox().0;
+        check_offset(&spec)?;
+        let (lo, hi) = domain.bbox();
         let dr = spec.dr;
-        let (ni, nj) = Self::lattice_size(domain, dr)?;
-        let (ni, nj) = (ni as i64 - 1, nj as i64 - 1);
+        Self::lattice_size(domain, dr)?;
         // A site this close to the boundary counts as on it.
         let on_wall = 1e-9 * dr;
-        let min_gap = (spec.clearance * dr).max(on_wall);
+        let min_gap = ((spec.clearance - 1e-9) * dr).max(on_wall);
+        let origin = spec.origin(lo);
+        let (rows, columns) = (
+            site_range(lo.y, hi.y, origin.y, dr),
+            site_range(lo.x, hi.x, origin.x, dr),
+        );
         let mut rng = SplitMix64::new(spec.seed);
         let mut positions = Vec::new();
         let mut sites = Vec::new();
-        for j in 0..=nj {
-            for i in 0..=ni {
-                let site = lo + Vec2::new(i as f64 * dr, j as f64 * dr);
+        for j in rows {
+            for i in columns.clone() {
+                let site = origin + Vec2::new(i as f64 * dr, j as f64 * dr);
                 if domain.signed_distance(site) < min_gap {
                     continue;
                 }
@@ -110,7 +194,7 @@ impl Particles {
         }
         Ok(Self {
             dr,
-            origin: lo,
+            origin,
             positions,
             sites,
             spec,
@@ -177,6 +261,20 @@ impl Particles {
         let (lo, hi) = domain.bbox();
         Ok((hi.x - lo.x) / (n - 1) as f64)
     }
+}
+
+/// The offset must be finite and within [`MAX_OFFSET`].
+fn check_offset(spec: &LatticeSpec) -> Result<(), Error> {
+    if spec.offset.iter().all(|f| f.abs() <= MAX_OFFSET) {
+        return Ok(());
+    }
+    Err(Error::Parameter {
+        name: "offset".into(),
+        message: format!(
+            "each component must lie in [-{MAX_OFFSET}, {MAX_OFFSET}] (units of dr), got {:?}",
+            spec.offset
+        ),
+    })
 }
 
 #[cfg(test)]

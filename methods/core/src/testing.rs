@@ -24,8 +24,8 @@ use std::sync::Arc;
 
 use crate::{
     BoundaryPlugin, ConditionKind, Discretisation, Domain, Error, ErrorNorms, ExactSolution,
-    InteriorScheme, LatticeSpec, Particles, Problem, SchemeContext, Setup, SplitMix64, Vec2,
-    global_order, pipeline, shapes,
+    InteriorScheme, LatticeSpec, Layout, Particles, Problem, SchemeContext, Setup, SplitMix64,
+    Vec2, global_order, pipeline, shapes,
 };
 
 /// The paper's support radius in units of `dr` (Sun et al. 2023, Section 3): `r_e = 2.1 dr`.
@@ -194,6 +194,10 @@ pub struct Case {
     pub clearance: f64,
     /// Support radius in units of `dr`. Default [`RE_FACTOR`].
     pub re_factor: f64,
+    /// Where the lattice sites sit. Default [`Layout::VertexCentred`].
+    pub layout: Layout,
+    /// Shift of the lattice in units of `dr`. Default `[0, 0]`.
+    pub offset: [f64; 2],
 }
 
 impl Case {
@@ -217,6 +221,8 @@ impl Case {
             seed: regular.seed,
             clearance: regular.clearance,
             re_factor: RE_FACTOR,
+            layout: regular.layout,
+            offset: regular.offset,
         }
     }
 
@@ -255,6 +261,16 @@ impl Case {
         Self { re_factor, ..self }
     }
 
+    /// With the lattice layout `layout`.
+    pub fn layout(self, layout: Layout) -> Self {
+        Self { layout, ..self }
+    }
+
+    /// With the lattice shifted by `offset · dr`.
+    pub fn offset(self, offset: [f64; 2]) -> Self {
+        Self { offset, ..self }
+    }
+
     /// The spacing `dr`.
     ///
     /// # Panics
@@ -274,6 +290,8 @@ impl Case {
             clearance: self.clearance,
             noise: self.noise,
             seed: self.seed,
+            layout: self.layout,
+            offset: self.offset,
         }
     }
 

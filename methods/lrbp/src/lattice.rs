@@ -12,7 +12,9 @@
 //!   outside Γ); closed at its anchor on Γ.
 //!
 //! Every node of a D node's block is then an unknown, so the Q2 cell (Fig. 2) centred at
-//! any D node is complete.
+//! any D node is complete. A node within `1e-9 h` of the G/D threshold counts as at it (D or
+//! M): on a cell-centred fluid lattice the first row lies at exactly `h/2` from a
+//! lattice-aligned wall, and its class must not depend on the round-off of `s`.
 //!
 //! Entry point: [`Lattice::classify`].
 //!
@@ -103,7 +105,7 @@ impl Lattice {
             .into_par_iter()
             .map(|k| domain.signed_distance(lat.position(lat.site_of(k))))
             .collect();
-        let inner = d_inner * h;
+        let inner = (d_inner - 1e-9) * h;
         let outer = s_int + h;
         for k in 0..nx * ny {
             let s = lat.distance[k];
@@ -242,6 +244,39 @@ mod tests {
         assert_eq!(count[&Class::G], 40);
         assert_eq!(count[&Class::D], 72);
         assert_eq!(count[&Class::M], 8);
+    }
+
+    #[test]
+    fn cell_centred_rows_at_half_a_spacing_are_all_d() {
+        // Nodes at (i + ½) h on a box of n − 1 cells: the rows at s = h/2 sit exactly on the
+        // G/D threshold; every one of them is D whatever the round-off of its distance, and
+        // the G nodes are the ring outside, at s = −h/2 (and −h/√2 at the corners).
+        for n in [21, 41, 81, 161] {
+            let w = std::f64::consts::TAU;
+            let h = w / (n - 1) as f64;
+            let d = shapes::rectangle(0.0, 0.0, w, w).unwrap();
+            let origin = Vec2::new(0.5 * h, 0.5 * h);
+            let lat = Lattice::classify(&d, origin, h, 0.5, 2.6 * h).unwrap();
+            let (mut first_row, mut g) = (0, 0);
+            for k in 0..lat.len() {
+                let s = lat.distance(k);
+                if (s - 0.5 * h).abs() < 1e-6 * h {
+                    first_row += 1;
+                    assert_eq!(lat.class(k), Class::D, "n = {n}, s = {s:e}");
+                }
+                if lat.class(k) == Class::G {
+                    g += 1;
+                    let corner = (s + std::f64::consts::FRAC_1_SQRT_2 * h).abs() < 1e-6 * h;
+                    assert!(
+                        (s + 0.5 * h).abs() < 1e-6 * h || corner,
+                        "n = {n}: G at s = {s:e}"
+                    );
+                }
+            }
+            assert_eq!(first_row, 4 * (n - 2));
+            // The ring outside: n − 1 a side and the four corners.
+            assert_eq!(g, 4 * (n - 1) + 4);
+        }
     }
 
     #[test]
