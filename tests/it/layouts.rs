@@ -92,6 +92,7 @@ fn every_treatment_runs_on_the_cell_centred_layout() {
         ("mirror", "ls"),
         ("lrbp", "mps"),
         ("lrbp", "ls"),
+        ("exact", "mps"),
         ("example-ghost", "ls"),
     ];
     let text = box_manifest("[21]", "layout = \"cell-centred\"", &methods(&pairs));

@@ -12,6 +12,11 @@
 //! ghosts. A neighbour's value is an affine expression of unknowns; its constant goes to the
 //! right-hand side.
 //!
+//! A pure-Neumann problem is solved as the bordered system when its rows annihilate
+//! constants (every row's coefficients sum to zero, to round-off), which is what the border
+//! needs. A treatment that fixes the pressure level itself (ghosts carrying known values, as
+//! the exact-ghost reference treatment does) gives rows that do not, and a plain solve.
+//!
 //! # note
 //! Rows are built in parallel but collected in unknown order, and each row's terms are merged
 //! and sorted by column, so the system is identical for any thread count.
@@ -157,6 +162,16 @@ fn merge(mut terms: Vec<(usize, f64)>) -> Vec<(usize, f64)> {
     out
 }
 
+/// Whether a row's coefficients sum to zero up to round-off (`1e-10` of their magnitude), so
+/// that it annihilates constants. A row of the difference form `Σ w_j (p_j − p_c)` does; one
+/// with a neighbour of known value (its constant on the right-hand side) does not.
+fn annihilates_constants(terms: &[(usize, f64)]) -> bool {
+    let (sum, size) = terms
+        .iter()
+        .fold((0.0f64, 0.0f64), |(s, m), t| (s + t.1, m + t.1.abs()));
+    sum.abs() <= 1e-10 * size
+}
+
 /// Assembles the global system for one case.
 ///
 /// Cost: O(N · k) for N unknowns with k neighbours each, plus one stencil per row.
@@ -277,24 +292,23 @@ pub fn assemble(setup: &Setup<'_>, disc: Discretisation) -> Result<Assembled, Er
         })
         .collect::<Result<_, _>>()?;
 
-    let bordered = setup.problem.is_pure_neumann();
     let mut rows = Vec::with_capacity(n + 1);
     let mut rhs = Vec::with_capacity(n + 1);
     for (terms, f) in fluid_rows.into_iter().chain(extra_rows) {
-        let mut t = merge(terms);
-        if bordered {
-            t.push((n, 1.0));
-        }
         if !f.is_finite() {
             return Err(Error::Discretisation(format!(
                 "row {} has a non-finite right-hand side",
                 rows.len()
             )));
         }
-        rows.push(t);
+        rows.push(merge(terms));
         rhs.push(f);
     }
+    let bordered = setup.problem.is_pure_neumann() && rows.iter().all(|t| annihilates_constants(t));
     if bordered {
+        for t in &mut rows {
+            t.push((n, 1.0));
+        }
         rows.push((0..n).map(|j| (j, 1.0)).collect());
         rhs.push(0.0);
     }

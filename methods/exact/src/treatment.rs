@@ -1,0 +1,110 @@
+//! The registered treatment `"exact"`.
+
+use std::collections::HashSet;
+
+use bcbench_core::{
+    Affine, BoundaryTreatment, Discretisation, Error, Ghost, Plugin, PluginInfo, Setup,
+    SolutionError, Vec2,
+};
+
+/// Parameters, as written in a manifest (every field optional).
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct ExactParams {
+    /// Lattice sites without a fluid particle down to `depth · r_e` outside the wall are
+    /// ghosts. Default 1: a fluid particle lies inside Ω, so its support reaches at most
+    /// `r_e` beyond the wall, and every stencil is complete.
+    pub depth: f64,
+}
+
+impl Default for ExactParams {
+    fn default() -> Self {
+        Self { depth: 1.0 }
+    }
+}
+
+/// Exact values on the lattice outside the fluid. See the crate documentation.
+#[derive(Debug, Clone, Default)]
+pub struct Exact {
+    params: ExactParams,
+}
+
+impl Plugin for Exact {
+    const INFO: PluginInfo = PluginInfo {
+        name: "exact",
+        summary: "reference: the lattice continued past the wall with exact values (the interior scheme's own error)",
+        reference: "bcbench reference treatment (no wall model: exact ghost values)",
+    };
+    type Params = ExactParams;
+
+    fn from_params(params: ExactParams) -> Result<Self, Error> {
+        if !(params.depth >= 1.0 && params.depth <= 3.0) {
+            return Err(Error::Parameter {
+                name: "depth".into(),
+                message: format!("must lie in [1, 3] (units of r_e), got {}", params.depth),
+            });
+        }
+        Ok(Self { params })
+    }
+}
+
+impl BoundaryTreatment for Exact {
+    fn discretise(&self, setup: &Setup<'_>) -> Result<Discretisation, Error> {
+        let problem = setup.problem;
+        let domain = &problem.domain;
+        let particles = setup.particles;
+        let dr = setup.ctx.dr;
+        let depth = self.params.depth * setup.ctx.re;
+        let fluid: HashSet<(i64, i64)> = particles.sites.iter().copied().collect();
+        let (lo, hi) = domain.bbox();
+        let origin = particles.origin;
+        let index = |v: f64, o: f64| ((v - o) / dr).floor() as i64;
+        let (i0, i1) = (
+            index(lo.x - depth, origin.x),
+            index(hi.x + depth, origin.x) + 1,
+        );
+        let (j0, j1) = (
+            index(lo.y - depth, origin.y),
+            index(hi.y + depth, origin.y) + 1,
+        );
+        let mut disc = Discretisation::default();
+        let mut inside = 0usize;
+        for j in j0..=j1 {
+            for i in i0..=i1 {
+                if fluid.contains(&(i, j)) {
+                    continue;
+                }
+                // The fluid lattice's own arithmetic, so a ghost sits exactly on its site.
+                let x = origin + Vec2::new(i as f64 * dr, j as f64 * dr);
+                let s = domain.signed_distance(x);
+                if s < -depth - 1e-9 * dr {
+                    continue;
+                }
+                let value = problem.solution.value(x);
+                if !value.is_finite() {
+                    return Err(SolutionError::NotFinite {
+                        quantity: "p",
+                        value,
+                        at: x,
+                        place: "an exact ghost outside the domain".into(),
+                    }
+                    .into());
+                }
+                inside += usize::from(s > 0.0);
+                disc.ghosts.push(Ghost {
+                    position: x,
+                    class: "exact",
+                    value: Affine {
+                        terms: Vec::new(),
+                        constant: value,
+                    },
+                });
+            }
+        }
+        disc.diagnostics = vec![
+            ("exact_ghosts".into(), disc.ghosts.len() as f64),
+            ("exact_ghosts_inside".into(), inside as f64),
+        ];
+        Ok(disc)
+    }
+}
