@@ -18,6 +18,10 @@
 //! series over [`Battery::nodes`]), and robustness on the box with Taylor–Green and each
 //! condition ([`Battery::seeds`] perturbed layouts at [`Battery::robustness_nodes`]).
 //!
+//! Each treatment runs on the lattice layout it declares as natural
+//! ([`bcbench_core::Capabilities::natural_layout`]): vertex-centred by default, cell-centred
+//! for mirror particles, which are built for a wall half a spacing outside the first row.
+//!
 //! # note
 //! The default resolutions are chosen for time, not for asymptotics: the pure-Neumann solve
 //! costs most, and the whole battery on ten pairs must finish in seconds. Orders measured on
@@ -27,7 +31,7 @@
 use std::fmt;
 use std::sync::Arc;
 
-use bcbench_core::ConditionKind;
+use bcbench_core::{ConditionKind, Layout};
 
 use crate::{Case, MethodSpec, ParticleSpec, ProblemSpec, Resolution, ShapeSpec, SolutionSpec};
 
@@ -208,11 +212,13 @@ impl Battery {
     /// The experiment name written into the battery's run records.
     pub const EXPERIMENT: &'static str = "check";
 
-    /// The checks for one pair, in scorecard order: patch tests, convergence, robustness.
-    pub(crate) fn plan(&self, pair: &Pair) -> Vec<PlannedCheck> {
+    /// The checks for one pair, in scorecard order: patch tests, convergence, robustness, on
+    /// the lattice `layout` (the treatment's natural one, [`natural_layout`]).
+    pub(crate) fn plan(&self, pair: &Pair, layout: Layout) -> Vec<PlannedCheck> {
         let method = Arc::new(MethodSpec::new(&pair.boundary, &pair.interior));
         let regular = ParticleSpec {
             re_factor: self.re_factor,
+            layout,
             ..ParticleSpec::default()
         };
         let noisy = ParticleSpec {
@@ -294,6 +300,16 @@ impl Battery {
     }
 }
 
+/// The lattice layout `boundary` declares as natural
+/// ([`bcbench_core::Capabilities::natural_layout`]); the default layout when it is not
+/// registered or not buildable with default parameters (the run then reports why).
+pub(crate) fn natural_layout(registry: &crate::Registry, boundary: &str) -> Layout {
+    registry
+        .build_boundary(boundary, &toml::Table::new())
+        .map(|b| b.plugin.capabilities().natural_layout)
+        .unwrap_or_default()
+}
+
 /// The scorecard name of a condition.
 pub(crate) fn condition_name(bc: ConditionKind) -> &'static str {
     bc_name(bc)
@@ -307,7 +323,7 @@ mod tests {
     #[test]
     fn plan_has_every_check_with_its_cases() {
         let b = Battery::default();
-        let plan = b.plan(&Pair::new("vpm", "mps"));
+        let plan = b.plan(&Pair::new("vpm", "mps"), Layout::VertexCentred);
         let count = |k| plan.iter().filter(|c| c.kind == k).count();
         assert_eq!(count(CheckKind::Patch), 6);
         assert_eq!(count(CheckKind::Convergence), 8);

@@ -70,8 +70,13 @@ pub fn run_checks(
     battery: &Battery,
     options: &RunOptions<'_>,
 ) -> Scorecard {
-    let planned: Vec<(Pair, Vec<battery::PlannedCheck>)> =
-        pairs.iter().map(|p| (p.clone(), battery.plan(p))).collect();
+    let planned: Vec<(Pair, Vec<battery::PlannedCheck>)> = pairs
+        .iter()
+        .map(|p| {
+            let layout = battery::natural_layout(registry, &p.boundary);
+            (p.clone(), battery.plan(p, layout))
+        })
+        .collect();
     let cases: Vec<crate::Case> = planned
         .iter()
         .flat_map(|(_, checks)| checks.iter().flat_map(|c| c.cases.iter().cloned()))
@@ -116,7 +121,13 @@ pub fn run_checks(
 pub fn case_count(pairs: &[Pair], battery: &Battery) -> usize {
     pairs
         .iter()
-        .map(|p| battery.plan(p).iter().map(|c| c.cases.len()).sum::<usize>())
+        .map(|p| {
+            battery
+                .plan(p, bcbench_core::Layout::default())
+                .iter()
+                .map(|c| c.cases.len())
+                .sum::<usize>()
+        })
         .sum()
 }
 

@@ -1,6 +1,6 @@
 //! How a plugin describes itself to the harness's registry.
 
-use crate::{BoundaryTreatment, ConditionKind, Error, InteriorScheme, Piece, Problem};
+use crate::{BoundaryTreatment, ConditionKind, Error, InteriorScheme, Layout, Piece, Problem};
 
 /// What the registry prints about a plugin.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -27,6 +27,10 @@ pub struct Capabilities {
     pub concave_corners: bool,
     /// Irregular (perturbed) fluid particles.
     pub irregular_particles: bool,
+    /// The lattice layout the treatment is designed for: where the conformance battery runs
+    /// it. Every treatment must also run on the other layout (or decline a case with
+    /// [`Error::Unsupported`]). Default [`Layout::VertexCentred`].
+    pub natural_layout: Layout,
 }
 
 impl Default for Capabilities {
@@ -37,6 +41,7 @@ impl Default for Capabilities {
             curved: true,
             concave_corners: true,
             irregular_particles: true,
+            natural_layout: Layout::VertexCentred,
         }
     }
 }

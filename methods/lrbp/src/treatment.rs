@@ -43,6 +43,7 @@ impl BoundaryTreatment for Lrbp {
             curved: true,
             concave_corners: true,
             irregular_particles: true,
+            natural_layout: bcbench_core::Layout::VertexCentred,
         }
     }
 

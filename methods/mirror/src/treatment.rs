@@ -40,10 +40,15 @@ impl Plugin for Mirror {
 
 impl BoundaryTreatment for Mirror {
     /// Everything but concave corners, where the reflection across one wall lands in the
-    /// fluid next to the other.
+    /// fluid next to the other. Its natural layout is cell-centred: the wall half a spacing
+    /// outside the first row, so that the images of the first row land on the lattice
+    /// continued across the wall. On the vertex-centred box the first row at depth `dr`
+    /// faces images at `−dr` across an empty row of wall sites, and the wall condition is
+    /// then met only to first order.
     fn capabilities(&self) -> Capabilities {
         Capabilities {
             concave_corners: false,
+            natural_layout: bcbench_core::Layout::CellCentred,
             ..Capabilities::default()
         }
     }

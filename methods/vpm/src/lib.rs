@@ -13,6 +13,15 @@
 //! The dummies make the support of near-wall particles complete, but the wall condition
 //! enters only through the copy rule, which is first-order accurate in `dr`: this is the
 //! limitation the paper measures (MPS-VPM orders ≈ 1 in Table 1).
+//!
+//! Layouts. Wall and dummy particles are lattice sites of the fluid lattice (its origin and
+//! offset included), so the treatment follows any shift of the lattice. On the vertex-centred
+//! box they are the nodes on the walls. On the cell-centred lattice no site lies on a
+//! lattice-aligned wall: the wall particles are then the first row outside, at `s = −dr/2`
+//! (within `wall_depth`), which is the staircase VPM builds on every oblique wall anyway. Off-
+//! lattice wall particles on the wall line itself would not be VPM: its dummies and the
+//! wall particles' own PPE rows assume the lattice. The order stays one (measured on cubics:
+//! 0.6–1.2, `experiments/boundary-order.toml`).
 #![deny(missing_docs)]
 
 pub use params::VpmParams;

@@ -2,4 +2,5 @@
 
 mod consistency;
 mod convergence;
+mod natural_layout;
 mod support;
