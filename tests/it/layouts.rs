@@ -2,8 +2,8 @@
 
 use std::path::Path;
 
-use bcbench_harness::{Manifest, RunOptions, Status, run_cases};
 use bcbench_core::Layout;
+use bcbench_harness::{Manifest, RunOptions, Status, run_cases};
 
 use crate::common::{box_manifest, manifest, methods, registry};
 

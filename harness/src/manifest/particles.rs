@@ -201,7 +201,7 @@ fn offsets(node: &Node<'_, '_>) -> Result<Vec<[f64; 2]>, ManifestError> {
         let mut o = [0.0; 2];
         for (slot, item) in o.iter_mut().zip(&v) {
             *slot = item.as_number()?;
-            if !(slot.abs() <= MAX_OFFSET) {
+            if slot.is_nan() || slot.abs() > MAX_OFFSET {
                 return Err(item.error(format!(
                     "an offset component must lie in [-{MAX_OFFSET}, {MAX_OFFSET}] (units of \
                      dr), got {slot}"

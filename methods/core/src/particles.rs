@@ -250,6 +250,41 @@ impl Particles {
         self.origin + Vec2::new(a as f64 * self.dr, b as f64 * self.dr)
     }
 
+    /// The lattice sites that carry no fluid particle and lie at a signed distance of at
+    /// least `min_distance` from `domain`'s boundary (negative outside), with that distance,
+    /// in lattice order (row by row): the sites on and past the wall where a treatment puts
+    /// its wall, dummy or ghost particles. A site sits exactly at `origin + dr (i, j)`.
+    pub fn empty_sites(&self, domain: &Domain, min_distance: f64) -> Vec<(Vec2, f64)> {
+        let dr = self.dr;
+        let reach = (-min_distance).max(0.0);
+        let fluid: std::collections::HashSet<(i64, i64)> = self.sites.iter().copied().collect();
+        let (lo, hi) = domain.bbox();
+        let origin = self.origin;
+        let index = |v: f64, o: f64| ((v - o) / dr).floor() as i64;
+        let (i0, i1) = (
+            index(lo.x - reach, origin.x),
+            index(hi.x + reach, origin.x) + 1,
+        );
+        let (j0, j1) = (
+            index(lo.y - reach, origin.y),
+            index(hi.y + reach, origin.y) + 1,
+        );
+        let mut out = Vec::new();
+        for j in j0..=j1 {
+            for i in i0..=i1 {
+                if fluid.contains(&(i, j)) {
+                    continue;
+                }
+                let x = origin + Vec2::new(i as f64 * dr, j as f64 * dr);
+                let s = domain.signed_distance(x);
+                if s >= min_distance {
+                    out.push((x, s));
+                }
+            }
+        }
+        out
+    }
+
     /// The spacing giving `n` lattice nodes across the domain's width: `width / (n − 1)`.
     pub fn spacing_for_nodes(domain: &Domain, n: usize) -> Result<f64, Error> {
         if n < 3 {

@@ -1,10 +1,8 @@
 //! The registered treatment `"exact"`.
 
-use std::collections::HashSet;
-
 use bcbench_core::{
     Affine, BoundaryTreatment, Discretisation, Error, Ghost, Plugin, PluginInfo, Setup,
-    SolutionError, Vec2,
+    SolutionError,
 };
 
 /// Parameters, as written in a manifest (every field optional).
@@ -55,51 +53,28 @@ impl BoundaryTreatment for Exact {
         let particles = setup.particles;
         let dr = setup.ctx.dr;
         let depth = self.params.depth * setup.ctx.re;
-        let fluid: HashSet<(i64, i64)> = particles.sites.iter().copied().collect();
-        let (lo, hi) = domain.bbox();
-        let origin = particles.origin;
-        let index = |v: f64, o: f64| ((v - o) / dr).floor() as i64;
-        let (i0, i1) = (
-            index(lo.x - depth, origin.x),
-            index(hi.x + depth, origin.x) + 1,
-        );
-        let (j0, j1) = (
-            index(lo.y - depth, origin.y),
-            index(hi.y + depth, origin.y) + 1,
-        );
         let mut disc = Discretisation::default();
         let mut inside = 0usize;
-        for j in j0..=j1 {
-            for i in i0..=i1 {
-                if fluid.contains(&(i, j)) {
-                    continue;
+        for (x, s) in particles.empty_sites(domain, -depth - 1e-9 * dr) {
+            let value = problem.solution.value(x);
+            if !value.is_finite() {
+                return Err(SolutionError::NotFinite {
+                    quantity: "p",
+                    value,
+                    at: x,
+                    place: "an exact ghost outside the domain".into(),
                 }
-                // The fluid lattice's own arithmetic, so a ghost sits exactly on its site.
-                let x = origin + Vec2::new(i as f64 * dr, j as f64 * dr);
-                let s = domain.signed_distance(x);
-                if s < -depth - 1e-9 * dr {
-                    continue;
-                }
-                let value = problem.solution.value(x);
-                if !value.is_finite() {
-                    return Err(SolutionError::NotFinite {
-                        quantity: "p",
-                        value,
-                        at: x,
-                        place: "an exact ghost outside the domain".into(),
-                    }
-                    .into());
-                }
-                inside += usize::from(s > 0.0);
-                disc.ghosts.push(Ghost {
-                    position: x,
-                    class: "exact",
-                    value: Affine {
-                        terms: Vec::new(),
-                        constant: value,
-                    },
-                });
+                .into());
             }
+            inside += usize::from(s > 0.0);
+            disc.ghosts.push(Ghost {
+                position: x,
+                class: "exact",
+                value: Affine {
+                    terms: Vec::new(),
+                    constant: value,
+                },
+            });
         }
         disc.diagnostics = vec![
             ("exact_ghosts".into(), disc.ghosts.len() as f64),

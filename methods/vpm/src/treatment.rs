@@ -1,7 +1,5 @@
 //! Wall and dummy particles on the fluid lattice, and their closures.
 
-use std::collections::HashSet;
-
 use bcbench_core::{
     Affine, BoundaryProbe, BoundaryTreatment, CellList, Closure, ConditionKind, Discretisation,
     Error, ExtraNode, Ghost, NodeRef, Plugin, PluginInfo, Row, Setup, Vec2,
@@ -45,36 +43,18 @@ impl BoundaryTreatment for Vpm {
         let wall_limit = -self.params.wall_depth * dr - 1e-9 * dr;
 
         // Every lattice site within the dummy depth of Γ that carries no fluid particle.
-        let fluid: HashSet<(i64, i64)> = particles.sites.iter().copied().collect();
-        let (lo, hi) = domain.bbox();
-        let origin = particles.origin;
-        let index = |v: f64, o: f64| ((v - o) / dr).floor() as i64;
-        let (i0, i1) = (
-            index(lo.x - depth, origin.x),
-            index(hi.x + depth, origin.x) + 1,
-        );
-        let (j0, j1) = (
-            index(lo.y - depth, origin.y),
-            index(hi.y + depth, origin.y) + 1,
-        );
         let mut walls = Vec::new();
         let mut dummies = Vec::new();
-        for j in j0..=j1 {
-            for i in i0..=i1 {
-                if fluid.contains(&(i, j)) {
-                    continue;
-                }
-                let x = origin + Vec2::new(i as f64 * dr, j as f64 * dr);
-                let s = domain.signed_distance(x);
-                let site = Site {
-                    position: x,
-                    signed_distance: s,
-                };
-                if s >= wall_limit {
-                    walls.push(site);
-                } else if s >= -depth - 1e-9 * dr {
-                    dummies.push(site);
-                }
+        let dummy_limit = -depth - 1e-9 * dr;
+        for (x, s) in particles.empty_sites(domain, wall_limit.min(dummy_limit)) {
+            let site = Site {
+                position: x,
+                signed_distance: s,
+            };
+            if s >= wall_limit {
+                walls.push(site);
+            } else if s >= dummy_limit {
+                dummies.push(site);
             }
         }
 

@@ -15,8 +15,6 @@
 
 #![deny(missing_docs)]
 
-use std::collections::HashSet;
-
 use bcbench_core::{BoundaryPoint, CellList, ConditionKind, Particles, Problem, Vec2};
 
 /// What the boundary data say at a foot point.
@@ -191,29 +189,13 @@ pub fn boundary_datum(problem: &Problem, b: &BoundaryPoint) -> Datum {
 /// The dummy sites (see the module documentation), in lattice order (row by row).
 pub fn dummy_sites(problem: &Problem, particles: &Particles, re: f64) -> Vec<Vec2> {
     let domain = &problem.domain;
-    let dr = particles.dr;
-    let fluid: HashSet<(i64, i64)> = particles.sites.iter().copied().collect();
     let cells = CellList::new(&particles.positions, re);
-    let (lo, hi) = domain.bbox();
-    let origin = particles.origin;
-    let index = |v: f64, o: f64| ((v - o) / dr).floor() as i64;
-    let (i0, i1) = (index(lo.x - re, origin.x), index(hi.x + re, origin.x) + 1);
-    let (j0, j1) = (index(lo.y - re, origin.y), index(hi.y + re, origin.y) + 1);
     let mut near = Vec::new();
     let mut out = Vec::new();
-    for j in j0..=j1 {
-        for i in i0..=i1 {
-            if fluid.contains(&(i, j)) {
-                continue;
-            }
-            let x = origin + Vec2::new(i as f64 * dr, j as f64 * dr);
-            if domain.signed_distance(x) < -re {
-                continue;
-            }
-            cells.within(x, re, &mut near);
-            if !near.is_empty() {
-                out.push(x);
-            }
+    for (x, _) in particles.empty_sites(domain, -re) {
+        cells.within(x, re, &mut near);
+        if !near.is_empty() {
+            out.push(x);
         }
     }
     out

@@ -45,6 +45,7 @@ mod tables;
 #[cfg(test)]
 pub(crate) fn test_registry() -> bcbench_harness::Registry {
     let mut r = bcbench_harness::Registry::new("test");
+    r.add_boundary::<bcbench_exact::Exact>().unwrap();
     r.add_boundary::<bcbench_lrbp::Lrbp>().unwrap();
     r.add_boundary::<bcbench_vpm::Vpm>().unwrap();
     r.add_boundary::<bcbench_mirror::Mirror>().unwrap();

@@ -203,6 +203,33 @@ label = "MPS-VPM"
             ),
         )
         .unwrap();
+        let exact = "[[method]]\nboundary = \"exact\"\ninterior = \"mps\"\n";
+        std::fs::write(
+            dir.join("exact-floor.toml"),
+            format!(
+                "[experiment]\nname = \"exact-floor\"\n[[problem]]\nname = \"box\"\n{box_}\n\
+                 {tg}\n[particles]\nn = [11, 15, 21]\n{exact}"
+            ),
+        )
+        .unwrap();
+        let cubic = r#"solution = { expression = "x^3/7 - x^2*y/5 + y/2" }"#;
+        std::fs::write(
+            dir.join("boundary-order.toml"),
+            format!(
+                "[experiment]\nname = \"boundary-order\"\n[[problem]]\nname = \"box\"\n\
+                 {box_}\n{cubic}\nbc = \"dirichlet\"\n[particles]\nn = [11, 15]\n\
+                 layout = [\"vertex-centred\", \"cell-centred\"]\n{methods}{exact}"
+            ),
+        )
+        .unwrap();
+        std::fs::write(
+            dir.join("placement.toml"),
+            format!(
+                "[experiment]\nname = \"placement\"\n[[problem]]\nname = \"box\"\n{box_}\n\
+                 {tg}\n[particles]\nn = [11, 15]\noffset = {{ random = 3, seed = 1 }}\n{methods}"
+            ),
+        )
+        .unwrap();
     }
 
     #[test]
@@ -241,6 +268,11 @@ label = "MPS-VPM"
             "Does LRBP beat VPM over the 3 perturbed layouts?",
             registry.code_version(),
             "figures/fig5-convergence.png",
+            "## 7. Beyond the paper",
+            "### 7.1 The exact floor",
+            "### 7.2 The boundary treatment's own order",
+            "### 7.3 Where the lattice sits",
+            "figures/beyond-placement.png",
         ] {
             assert!(report.contains(needle), "missing `{needle}` in the report");
         }

@@ -31,6 +31,8 @@ pub use convergence::convergence_figure;
 pub use maps::{error_maps_figure, layout_figure, pressure_maps_figure};
 pub use seeds::seeds_figure;
 
+pub(crate) use colour::series as series_colour;
+
 mod boundary;
 mod colour;
 mod convergence;

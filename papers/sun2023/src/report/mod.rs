@@ -26,6 +26,7 @@ use crate::{
 };
 use bcbench_harness::{EXPERIMENT_KEY, OutDirError, verify_output_set};
 
+mod beyond;
 mod findings;
 mod markdown;
 mod orders;
@@ -34,8 +35,24 @@ mod shapes;
 
 pub use findings::{ERROR_TOLERANCE, ORDER_TOLERANCE};
 
-/// The experiments of the reproduction, in the paper's order: Section 3.1, 3.2, 3.3.
-pub const EXPERIMENTS: [&str; 3] = ["convergence", "irregular", "shapes"];
+/// The experiments of the paper, in its order: Section 3.1, 3.2, 3.3.
+const PAPER_EXPERIMENTS: [&str; 3] = ["convergence", "irregular", "shapes"];
+
+/// The experiments of the reproduction: the paper's three in its order (Section 3.1, 3.2,
+/// 3.3), then the three of "Beyond the paper" (`exact-floor`, `boundary-order`,
+/// `placement`).
+pub const EXPERIMENTS: [&str; 6] = [
+    PAPER_EXPERIMENTS[0],
+    PAPER_EXPERIMENTS[1],
+    PAPER_EXPERIMENTS[2],
+    beyond::BEYOND_EXPERIMENTS[0],
+    beyond::BEYOND_EXPERIMENTS[1],
+    beyond::BEYOND_EXPERIMENTS[2],
+];
+
+/// The heading of the report's last part, the studies the paper does not make; each study
+/// module writes its own subsections under it.
+const BEYOND_HEADING: &str = "## 7. Beyond the paper\n\n";
 
 /// The report cannot be built.
 #[derive(Debug, thiserror::Error)]
@@ -92,57 +109,18 @@ pub struct Studies {
 }
 
 impl Studies {
-    /// Reads `results/<experiment>/runs.mcap` for each of [`EXPERIMENTS`] that exists. Each
-    /// output set is checked first (its `outputs.json`, see [`verify_output_set`]), and the
-    /// log must be that experiment's: the set, the log's metadata and every record name it.
+    /// Reads `results/<experiment>/runs.mcap` for each of the paper's three experiments that
+    /// exists. Each output set is checked first (its `outputs.json`, see
+    /// [`verify_output_set`]), and the log must be that experiment's: the set, the log's
+    /// metadata and every record name it.
     pub fn load(results: &Path) -> Result<Self, ReportError> {
         let mut out = Self::default();
-        for name in EXPERIMENTS {
-            let dir = results.join(name);
-            let path = dir.join("runs.mcap");
-            let set = verify_output_set(&dir).map_err(ReportError::Set)?;
-            let bytes = match std::fs::read(&path) {
-                Ok(b) => b,
-                Err(e) if e.kind() == std::io::ErrorKind::NotFound && set.is_none() => continue,
-                Err(source) => {
-                    return Err(ReportError::Log {
-                        path: path.clone(),
-                        source: LogError::Io {
-                            path: path.clone(),
-                            source,
-                        },
-                    });
-                }
+        for name in PAPER_EXPERIMENTS {
+            let Some((runs, hash)) = load_experiment(results, name)? else {
+                continue;
             };
-            let log = |source| ReportError::Log {
-                path: path.clone(),
-                source,
-            };
-            let runs = decode_log(&bytes).map_err(log)?;
-            let meta = decode_metadata(&bytes).map_err(log)?;
-            let wrong = |what: &str, found: &str| ReportError::Mismatch {
-                path: path.clone(),
-                message: format!(
-                    "{what} is `{found}`, but this is the log of the paper experiment `{name}`; \
-                     the report grades only the runs of experiments/{name}.toml, so run that \
-                     manifest (`bcbench reproduce`) instead of placing another log here"
-                ),
-            };
-            if let Some(set) = &set
-                && set.experiment != name
-            {
-                return Err(wrong("the experiment in outputs.json", &set.experiment));
-            }
-            if let Some(e) = meta.get(EXPERIMENT_KEY)
-                && e != name
-            {
-                return Err(wrong("the experiment in its metadata", e));
-            }
-            if let Some(r) = runs.iter().find(|r| r.0.experiment != name) {
-                return Err(wrong("the experiment of a run", &r.0.experiment));
-            }
-            if let Some(hash) = meta.get("source_hash") {
-                out.source_hashes.insert(name.to_string(), hash.clone());
+            if let Some(hash) = hash {
+                out.source_hashes.insert(name.to_string(), hash);
             }
             match name {
                 "convergence" => out.convergence = runs,
@@ -152,6 +130,63 @@ impl Studies {
         }
         Ok(out)
     }
+}
+
+/// The runs of one experiment's log and the code version in its metadata.
+pub(crate) type ExperimentLog = (Vec<LoggedRun>, Option<String>);
+
+/// The runs of `results/<name>/runs.mcap` and the code version in its metadata, or `None`
+/// when neither the log nor an output set is there. The output set is checked first (its
+/// `outputs.json`, see [`verify_output_set`]), and the log must be that experiment's: the
+/// set, the log's metadata and every record name it.
+pub(crate) fn load_experiment(
+    results: &Path,
+    name: &str,
+) -> Result<Option<ExperimentLog>, ReportError> {
+    let dir = results.join(name);
+    let path = dir.join("runs.mcap");
+    let set = verify_output_set(&dir).map_err(ReportError::Set)?;
+    let bytes = match std::fs::read(&path) {
+        Ok(b) => b,
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound && set.is_none() => return Ok(None),
+        Err(source) => {
+            return Err(ReportError::Log {
+                path: path.clone(),
+                source: LogError::Io {
+                    path: path.clone(),
+                    source,
+                },
+            });
+        }
+    };
+    let log = |source| ReportError::Log {
+        path: path.clone(),
+        source,
+    };
+    let runs = decode_log(&bytes).map_err(log)?;
+    let meta = decode_metadata(&bytes).map_err(log)?;
+    let wrong = |what: &str, found: &str| ReportError::Mismatch {
+        path: path.clone(),
+        message: format!(
+            "{what} is `{found}`, but this is the log of the paper experiment `{name}`; \
+             the report grades only the runs of experiments/{name}.toml, so run that \
+             manifest (`bcbench reproduce`) instead of placing another log here"
+        ),
+    };
+    if let Some(set) = &set
+        && set.experiment != name
+    {
+        return Err(wrong("the experiment in outputs.json", &set.experiment));
+    }
+    if let Some(e) = meta.get(EXPERIMENT_KEY)
+        && e != name
+    {
+        return Err(wrong("the experiment in its metadata", e));
+    }
+    if let Some(r) = runs.iter().find(|r| r.0.experiment != name) {
+        return Err(wrong("the experiment of a run", &r.0.experiment));
+    }
+    Ok(Some((runs, meta.get("source_hash").cloned())))
 }
 
 /// What [`build_report`] wrote.
@@ -262,6 +297,16 @@ pub fn build_report(
         paper_dir: paper,
         code_version,
     });
+    // The part of our own studies comes last, so the paper's sections stay as they were.
+    let beyond = beyond::build(results, paper)?;
+    let mut text = text;
+    if !beyond.text.is_empty() {
+        text.push_str(BEYOND_HEADING);
+        text.push_str(&beyond.text);
+    }
+    table_files.extend(beyond.tables);
+    let mut figures = figures;
+    figures.extend(beyond.figures);
     let report = paper.join("REPRODUCTION.md");
     crate::write_atomic(&report, text.as_bytes()).map_err(|source| ReportError::Io {
         path: report.clone(),

@@ -1,0 +1,764 @@
+//! "Beyond the paper": what the paper's study cannot show, from three experiments of our own.
+//!
+//! - `exact-floor`: the paper's problems under the `exact` treatment (exact ghost values past
+//!   the wall), the interior scheme's own error; every comparison-table error is divided by
+//!   it, same interior and grid.
+//! - `boundary-order`: a cubic solution, reproduced exactly by both interior Laplacians on a
+//!   regular lattice, so every error is the wall treatment's and its slope is the
+//!   treatment's own order; on both lattice layouts and four shapes.
+//! - `placement`: 20 seeded random lattice offsets per spacing on two shapes with concave
+//!   corners: the spread of the error with where the lattice sits.
+//!
+//! Entry point: [`build`]. Each part is left out when its log is missing, and the whole
+//! section when all three are: the report is then what it was without them.
+
+use std::collections::BTreeMap;
+use std::fmt::Write as _;
+use std::path::Path;
+
+use plotters::coord::Shift;
+use plotters::prelude::*;
+
+use super::ReportError;
+use crate::figures::{Drawn, FONT, FigureFile, Plot, render, tick};
+use crate::tables::{Table, TableFiles};
+use crate::{RunRecord, Status};
+use bcbench_core::global_order;
+
+/// The experiments of this section, in the order they are shown.
+pub const BEYOND_EXPERIMENTS: [&str; 3] = ["exact-floor", "boundary-order", "placement"];
+
+/// Points `(x, y)` of one plotted series.
+type Points = Vec<(f64, f64)>;
+
+/// One panel of a figure: its title and its series (label, colour index, dashed, points).
+type Panel = (String, Vec<(String, usize, bool, Points)>);
+
+/// Relative errors below this are round-off: the solution is reproduced.
+const ROUND_OFF: f64 = 1e-12;
+
+/// The done-when of the placement study: LRBP's max/median L2 ratio over the offsets.
+const PLACEMENT_RATIO: f64 = 3.0;
+/// The done-when of the placement study: the order of LRBP's median error.
+const PLACEMENT_ORDER: f64 = 1.8;
+
+/// What the studies wrote (their part of the section "Beyond the paper").
+pub(crate) struct Beyond {
+    /// The Markdown text (its subsections, without the part's heading), empty when no log
+    /// was found.
+    pub text: String,
+    /// Its tables.
+    pub tables: Vec<TableFiles>,
+    /// Its figures.
+    pub figures: Vec<FigureFile>,
+}
+
+/// The records of `results/<name>/runs.mcap`, if it exists (checked as the paper's logs are,
+/// see [`super::load_experiment`]).
+fn load(results: &Path, name: &str) -> Result<Option<Vec<RunRecord>>, ReportError> {
+    Ok(super::load_experiment(results, name)?
+        .map(|(runs, _)| runs.into_iter().map(|r| r.0).collect()))
+}
+
+fn median(v: &mut [f64]) -> f64 {
+    v.sort_by(f64::total_cmp);
+    let n = v.len();
+    if n == 0 {
+        f64::NAN
+    } else if n % 2 == 1 {
+        v[n / 2]
+    } else {
+        0.5 * (v[n / 2 - 1] + v[n / 2])
+    }
+}
+
+fn same_dr(a: Option<f64>, b: Option<f64>) -> bool {
+    matches!((a, b), (Some(a), Some(b)) if (a - b).abs() <= 1e-12 * a.abs())
+}
+
+fn fmt_f(v: f64) -> String {
+    if v.is_finite() {
+        format!("{v:.2}")
+    } else {
+        "–".into()
+    }
+}
+
+/// Builds the section from the logs under `results`, writing its tables and figures under
+/// `paper`.
+pub(crate) fn build(results: &Path, paper: &Path) -> Result<Beyond, ReportError> {
+    let floor = load(results, "exact-floor")?;
+    let order = load(results, "boundary-order")?;
+    let placement = load(results, "placement")?;
+    let mut out = Beyond {
+        text: String::new(),
+        tables: Vec::new(),
+        figures: Vec::new(),
+    };
+    if floor.is_none() && order.is_none() && placement.is_none() {
+        return Ok(out);
+    }
+    let tables_dir = paper.join("tables");
+    let figures_dir = paper.join("figures");
+    let mut text = String::from(
+        "Three studies the paper does not make, each answering a question its own numbers \
+         cannot: how much of an error the wall treatment adds to the interior scheme's, what \
+         order the wall treatment itself has, and how much its error depends on where the \
+         lattice sits. Manifests: `experiments/exact-floor.toml`, `boundary-order.toml`, \
+         `placement.toml`.\n\n",
+    );
+    if let Some(floor) = &floor {
+        let conv = load(results, "convergence")?.unwrap_or_default();
+        let shapes = load(results, "shapes")?.unwrap_or_default();
+        let t = floor_table(floor, &conv, &shapes);
+        text.push_str("### 7.1 The exact floor\n\n");
+        text.push_str(
+            "The `exact` treatment continues the lattice past the wall with ghosts carrying the \
+             exact solution: no wall condition is discretised, and its error is the interior \
+             scheme's alone. Each error of the comparison tables (the Neumann box of Table 1, \
+             the triangle and the quarter disc of Section 3.3) is divided by this floor, same \
+             interior and grid: a ratio near 1 means the wall adds nothing.\n\n",
+        );
+        text.push_str(&t.markdown_rows());
+        text.push('\n');
+        for n in &t.notes {
+            let _ = writeln!(text, "- {n}");
+        }
+        text.push('\n');
+        out.tables.push(t.write(&tables_dir)?);
+    }
+    if let Some(order) = &order {
+        let (t, groups) = order_table(order);
+        text.push_str("### 7.2 The boundary treatment's own order\n\n");
+        text.push_str(
+            "On a regular lattice both interior Laplacians reproduce every cubic exactly (the \
+             stencils are point-symmetric: the odd Taylor terms cancel and the quadratic ones \
+             are reproduced; the `exact` pairs below, and the `exact` crate's test, show it to \
+             round-off). With a cubic solution every error is therefore made at the wall, and \
+             the slope of the L2 error against dr is the wall treatment's own order. \
+             Vertex-centred: walls through lattice nodes (the paper's layout); cell-centred: \
+             walls half a spacing outside the outermost rows.\n\n",
+        );
+        text.push_str(&t.markdown_rows());
+        text.push('\n');
+        for n in &t.notes {
+            let _ = writeln!(text, "- {n}");
+        }
+        text.push('\n');
+        text.push_str(&order_verdicts(&groups));
+        out.tables.push(t.write(&tables_dir)?);
+        if let Some(f) = order_figure(&groups, &figures_dir)? {
+            let _ = writeln!(text, "![{}](figures/{}.png)\n", f.caption, f.name);
+            out.figures.push(f);
+        }
+    }
+    if let Some(placement) = &placement {
+        let (t, stats) = placement_table(placement);
+        text.push_str("### 7.3 Where the lattice sits\n\n");
+        text.push_str(
+            "The lattice is shifted by 20 seeded random offsets in [0, 1)² (units of dr, the \
+             same offsets at every spacing) on the conformance battery's pentagon and on an \
+             L-shape, with Neumann and with mixed data. Per treatment, shape and spacing: the \
+             median relative L2 error over the offsets and the ratio of the largest to the \
+             median; per treatment and shape, the order of the median.\n\n",
+        );
+        text.push_str(&t.markdown_rows());
+        text.push('\n');
+        for n in &t.notes {
+            let _ = writeln!(text, "- {n}");
+        }
+        text.push('\n');
+        text.push_str(&placement_findings(&stats));
+        out.tables.push(t.write(&tables_dir)?);
+        if let Some(f) = placement_figure(placement, &figures_dir)? {
+            let _ = writeln!(text, "![{}](figures/{}.png)\n", f.caption, f.name);
+            out.figures.push(f);
+        }
+    }
+    text.push_str("Files of these three studies:\n\n");
+    for t in &out.tables {
+        let name = t
+            .csv
+            .file_stem()
+            .map(|s| s.to_string_lossy().into_owned())
+            .unwrap_or_default();
+        let _ = writeln!(text, "- `tables/{name}.{{csv,parquet,md}}`");
+    }
+    for f in &out.figures {
+        let _ = writeln!(text, "- `figures/{0}.png`, `figures/{0}.svg`", f.name);
+    }
+    out.text = text;
+    Ok(out)
+}
+
+/// One row per comparison-table run with a floor: `e / e_exact`.
+fn floor_table(floor: &[RunRecord], conv: &[RunRecord], shapes: &[RunRecord]) -> Table {
+    let ok = |r: &&RunRecord| r.status == Status::Ok && r.l2.is_some();
+    let (mut problem, mut method, mut n) = (Vec::new(), Vec::new(), Vec::new());
+    let (mut e, mut ef, mut ratio) = (Vec::new(), Vec::new(), Vec::new());
+    for r in conv.iter().chain(shapes).filter(ok) {
+        let Some(f) = floor.iter().filter(ok).find(|f| {
+            f.shape == r.shape
+                && f.solution == r.solution
+                && f.bc == r.bc
+                && f.interior == r.interior
+                && f.layout == r.layout
+                && f.noise == r.noise
+                && same_dr(f.dr, r.dr)
+        }) else {
+            continue;
+        };
+        let (a, b) = (r.l2.unwrap_or(f64::NAN), f.l2.unwrap_or(f64::NAN));
+        problem.push(r.problem.clone());
+        method.push(r.label.clone());
+        n.push(r.n.or(f.n));
+        e.push(Some(a));
+        ef.push(Some(b));
+        ratio.push(Some(a / b));
+    }
+    Table::new(
+        "beyond-exact-floor",
+        "The comparison tables' errors over the exact floor (same interior, same grid)",
+    )
+    .text("problem", problem)
+    .text("method", method)
+    .count("n", n)
+    .float("L2", e)
+    .float("L2 exact floor", ef)
+    .float("L2 / floor", ratio)
+    .note("floor: the `exact` treatment with the same interior scheme on the same particles")
+}
+
+/// A convergence series of the boundary-order study.
+struct OrderGroup {
+    problem: String,
+    label: String,
+    boundary: String,
+    bc: String,
+    layout: String,
+    /// `(n, dr, l2)`, coarsest first, solved runs only.
+    points: Vec<(u64, f64, f64)>,
+    /// Why the runs were skipped or failed, if none was solved.
+    message: String,
+    order: f64,
+}
+
+fn order_table(runs: &[RunRecord]) -> (Table, Vec<OrderGroup>) {
+    let mut groups: Vec<OrderGroup> = Vec::new();
+    for r in runs {
+        let at = groups
+            .iter()
+            .position(|g| g.problem == r.problem && g.label == r.label && g.layout == r.layout);
+        let k = match at {
+            Some(k) => k,
+            None => {
+                groups.push(OrderGroup {
+                    problem: r.problem.clone(),
+                    label: r.label.clone(),
+                    boundary: r.boundary.clone(),
+                    bc: r.bc.clone(),
+                    layout: r.layout.clone(),
+                    points: Vec::new(),
+                    message: String::new(),
+                    order: f64::NAN,
+                });
+                groups.len() - 1
+            }
+        };
+        match (r.status, r.n, r.dr, r.l2) {
+            (Status::Ok, Some(n), Some(dr), Some(l2)) => groups[k].points.push((n, dr, l2)),
+            _ => groups[k].message = format!("{}: {}", r.status.as_str(), r.message),
+        }
+    }
+    let mut ns: Vec<u64> = groups
+        .iter()
+        .flat_map(|g| g.points.iter().map(|p| p.0))
+        .collect();
+    ns.sort_unstable();
+    ns.dedup();
+    for g in &mut groups {
+        g.points.sort_by_key(|p| p.0);
+        let dr: Vec<f64> = g.points.iter().map(|p| p.1).collect();
+        let e: Vec<f64> = g.points.iter().map(|p| p.2).collect();
+        g.order = global_order(&dr, &e).unwrap_or(f64::NAN);
+    }
+    let mut cols: Vec<Vec<Option<f64>>> = vec![Vec::new(); ns.len()];
+    let (mut problem, mut label, mut layout, mut order, mut note) =
+        (Vec::new(), Vec::new(), Vec::new(), Vec::new(), Vec::new());
+    for g in &groups {
+        problem.push(g.problem.clone());
+        label.push(g.label.clone());
+        layout.push(g.layout.clone());
+        for (c, n) in cols.iter_mut().zip(&ns) {
+            c.push(g.points.iter().find(|p| p.0 == *n).map(|p| p.2));
+        }
+        order.push(g.order.is_finite().then_some(g.order));
+        note.push(g.message.clone());
+    }
+    let mut t = Table::new(
+        "beyond-boundary-order",
+        "Cubic solutions: relative L2 error and the wall treatment's own order",
+    )
+    .text("problem", problem)
+    .text("method", label)
+    .text("layout", layout);
+    for (c, n) in cols.into_iter().zip(&ns) {
+        t = t.float(&format!("L2 n={n}"), c);
+    }
+    let t = t
+        .float("order", order)
+        .text("status", note)
+        .note("order: least-squares slope of log L2 against log dr over the solved grids")
+        .note("an `exact` pair gives round-off (a cubic is reproduced): its order is meaningless");
+    (t, groups)
+}
+
+/// Orders of one boundary treatment over the groups with condition `bc`, as
+/// `(min, median, max, count)`.
+fn order_range(groups: &[OrderGroup], boundary: &str, bc: &str, layout: Option<&str>) -> [f64; 4] {
+    let mut v: Vec<f64> = groups
+        .iter()
+        .filter(|g| g.boundary == boundary && g.bc == bc)
+        .filter(|g| layout.is_none_or(|l| g.layout == l))
+        // A series at round-off (the cubic reproduced: LRBP's Dirichlet box, whose walls
+        // carry the collocated nodes) has no order.
+        .filter(|g| g.points.iter().any(|p| p.2 > ROUND_OFF))
+        .map(|g| g.order)
+        .filter(|o| o.is_finite())
+        .collect();
+    let count = v.len() as f64;
+    let med = median(&mut v);
+    let (lo, hi) = (v.first().copied(), v.last().copied());
+    [lo.unwrap_or(f64::NAN), med, hi.unwrap_or(f64::NAN), count]
+}
+
+fn order_verdicts(groups: &[OrderGroup]) -> String {
+    let mut out = String::from(
+        "Orders per treatment over the shapes and interiors (min, median, max of the series):\n\n\
+         | treatment | data | layout | series | order min | order median | order max |\n\
+         |:---|:---|:---|---:|---:|---:|---:|\n",
+    );
+    for b in ["lrbp", "vpm", "mirror"] {
+        for bc in ["neumann", "dirichlet"] {
+            for layout in ["vertex-centred", "cell-centred"] {
+                let [lo, med, hi, count] = order_range(groups, b, bc, Some(layout));
+                let _ = writeln!(
+                    out,
+                    "| {b} | {bc} | {layout} | {count} | {} | {} | {} |",
+                    fmt_f(lo),
+                    fmt_f(med),
+                    fmt_f(hi)
+                );
+            }
+        }
+    }
+    let verdict = |bc: &str| {
+        let [lo, med, hi, count] = order_range(groups, "lrbp", bc, None);
+        if !med.is_finite() {
+            format!("{bc} data: not checked (no LRBP series solved)")
+        } else if med >= 2.5 {
+            format!(
+                "{bc} data: third order (median {med:.2} over {count} series, range \
+                 {lo:.2}–{hi:.2})"
+            )
+        } else {
+            format!(
+                "{bc} data: second order, not third (median {med:.2} over {count} series, \
+                 range {lo:.2}–{hi:.2})"
+            )
+        }
+    };
+    let _ = writeln!(
+        out,
+        "\nThe paper's claim of \"third-order convergence accuracy\" for LRBP, checked on the \
+         boundary's own order with the interior error removed: **{}; {}**. The claim holds \
+         only where the wall value is collocated (Dirichlet: the Q2 interpolant is O(h³) in \
+         values); with Neumann data the balance rows integrate the Q2 gradient, which is \
+         O(h²), and the treatment is second order. On the paper's own Neumann problems the \
+         claim is therefore not reproduced.\n",
+        verdict("neumann"),
+        verdict("dirichlet")
+    );
+    out
+}
+
+/// The order figure: L2 against dr per shape and condition, one colour per method, solid for
+/// vertex-centred and dashed for cell-centred lattices.
+struct Panels {
+    title: String,
+    /// Panel titles and curves: `(label, colour, dashed, points (dr, e))`.
+    panels: Vec<Panel>,
+    /// Scatter points per panel: `(colour, points)`.
+    scatter: Vec<Vec<(usize, Points)>>,
+    grid: (usize, usize),
+}
+
+impl Panels {
+    fn panel<DB: DrawingBackend>(&self, area: &DrawingArea<DB, Shift>, k: usize) -> Drawn
+    where
+        DB::ErrorType: 'static,
+    {
+        let (title, curves) = &self.panels[k];
+        let pts: Vec<(f64, f64)> = curves
+            .iter()
+            .flat_map(|c| c.3.iter().copied())
+            .chain(
+                self.scatter
+                    .get(k)
+                    .into_iter()
+                    .flatten()
+                    .flat_map(|s| s.1.iter().copied()),
+            )
+            .filter(|(h, e)| *h > 0.0 && *e > 0.0 && e.is_finite())
+            .collect();
+        if pts.is_empty() {
+            return Ok(());
+        }
+        let (hmin, hmax) = pts
+            .iter()
+            .fold((f64::MAX, f64::MIN), |a, p| (a.0.min(p.0), a.1.max(p.0)));
+        let (emin, emax) = pts
+            .iter()
+            .fold((f64::MAX, f64::MIN), |a, p| (a.0.min(p.1), a.1.max(p.1)));
+        let mut chart = ChartBuilder::on(area)
+            .caption(title.as_str(), (FONT, 16).into_font())
+            .margin(8)
+            .x_label_area_size(35)
+            .y_label_area_size(60)
+            .build_cartesian_2d(
+                (hmin / 1.15..hmax * 1.15).log_scale(),
+                (emin / 2.0..emax * 2.0).log_scale(),
+            )?;
+        chart
+            .configure_mesh()
+            .x_desc("dr")
+            .y_desc("relative L2 error")
+            .x_label_formatter(&tick)
+            .y_label_formatter(&|v| format!("{v:.0e}"))
+            .label_style((FONT, 12).into_font())
+            .axis_desc_style((FONT, 13).into_font())
+            .light_line_style(RGBColor(235, 235, 235))
+            .draw()?;
+        for (c, p) in self.scatter.get(k).into_iter().flatten() {
+            let col = crate::figures::series_colour(*c).mix(0.5);
+            chart.draw_series(p.iter().map(|q| Circle::new(*q, 2, col.filled())))?;
+        }
+        for (label, c, dashed, p) in curves {
+            let col = crate::figures::series_colour(*c);
+            let style = col.stroke_width(2);
+            let pts: Vec<(f64, f64)> = p
+                .iter()
+                .copied()
+                .filter(|(h, e)| *h > 0.0 && *e > 0.0 && e.is_finite())
+                .collect();
+            let legend = move |(x, y): (i32, i32)| {
+                PathElement::new(vec![(x, y), (x + 20, y)], col.stroke_width(2))
+            };
+            if *dashed {
+                chart
+                    .draw_series(DashedLineSeries::new(pts.clone(), 6, 4, style))?
+                    .label(label.clone())
+                    .legend(legend);
+            } else {
+                chart
+                    .draw_series(LineSeries::new(pts.clone(), style))?
+                    .label(label.clone())
+                    .legend(legend);
+            }
+            chart.draw_series(pts.iter().map(|q| Circle::new(*q, 3, col.filled())))?;
+        }
+        if !curves.is_empty() {
+            chart
+                .configure_series_labels()
+                .position(SeriesLabelPosition::LowerRight)
+                .background_style(WHITE.mix(0.9))
+                .border_style(BLACK)
+                .label_font((FONT, 11).into_font())
+                .draw()?;
+        }
+        Ok(())
+    }
+}
+
+impl Plot for Panels {
+    fn size(&self) -> (u32, u32) {
+        (430 * self.grid.1 as u32, 400 * self.grid.0 as u32 + 40)
+    }
+
+    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Drawn
+    where
+        DB::ErrorType: 'static,
+    {
+        let root = root.titled(&self.title, (FONT, 22).into_font())?;
+        let areas = root.split_evenly(self.grid);
+        for (k, area) in areas.iter().enumerate().take(self.panels.len()) {
+            self.panel(area, k)?;
+        }
+        Ok(())
+    }
+}
+
+fn order_figure(groups: &[OrderGroup], dir: &Path) -> Result<Option<FigureFile>, ReportError> {
+    let mut problems: Vec<&str> = Vec::new();
+    for g in groups {
+        if !problems.contains(&g.problem.as_str()) {
+            problems.push(&g.problem);
+        }
+    }
+    let mut labels: Vec<&str> = Vec::new();
+    for g in groups.iter().filter(|g| g.boundary != "exact") {
+        if !labels.contains(&g.label.as_str()) {
+            labels.push(&g.label);
+        }
+    }
+    let panels: Vec<Panel> = problems
+        .iter()
+        .map(|p| {
+            let curves = groups
+                .iter()
+                .filter(|g| g.problem == *p && g.boundary != "exact" && g.points.len() >= 2)
+                .map(|g| {
+                    let c = labels.iter().position(|l| *l == g.label).unwrap_or(0);
+                    let dashed = g.layout != "vertex-centred";
+                    let short = if dashed { "cell" } else { "vertex" };
+                    (
+                        format!("{} {short}", g.label),
+                        c,
+                        dashed,
+                        g.points.iter().map(|q| (q.1, q.2)).collect(),
+                    )
+                })
+                .collect();
+            (p.to_string(), curves)
+        })
+        .collect();
+    if panels.iter().all(|p| p.1.is_empty()) {
+        return Ok(None);
+    }
+    let cols = 4.min(panels.len()).max(1);
+    let rows = panels.len().div_ceil(cols);
+    let plot = Panels {
+        title: "The wall treatments' own order: cubic solutions (solid vertex-centred, dashed \
+                cell-centred)"
+            .into(),
+        panels,
+        scatter: Vec::new(),
+        grid: (rows, cols),
+    };
+    Ok(Some(render(
+        &plot,
+        dir,
+        "beyond-boundary-order",
+        "Relative L2 error against dr for a cubic solution, which both interior schemes \
+         reproduce: the slope is the wall treatment's own order.",
+    )?))
+}
+
+/// Placement statistics of one treatment on one problem: per grid
+/// `(n, dr, median, max, solved, of)`.
+struct Placement {
+    problem: String,
+    label: String,
+    boundary: String,
+    grids: Vec<(u64, f64, f64, f64, usize, usize)>,
+    order: f64,
+    message: String,
+}
+
+fn placement_stats(runs: &[RunRecord]) -> Vec<Placement> {
+    let mut keys: Vec<(String, String, String)> = Vec::new();
+    for r in runs {
+        let k = (r.problem.clone(), r.label.clone(), r.boundary.clone());
+        if !keys.contains(&k) {
+            keys.push(k);
+        }
+    }
+    keys.into_iter()
+        .map(|(problem, label, boundary)| {
+            let mine: Vec<&RunRecord> = runs
+                .iter()
+                .filter(|r| r.problem == problem && r.label == label)
+                .collect();
+            let mut by_n: BTreeMap<u64, (f64, Vec<f64>, usize)> = BTreeMap::new();
+            let mut message = String::new();
+            for r in &mine {
+                let Some(n) = r.n else { continue };
+                let e = by_n
+                    .entry(n)
+                    .or_insert((r.dr.unwrap_or(f64::NAN), Vec::new(), 0));
+                e.2 += 1;
+                match (r.status, r.l2) {
+                    (Status::Ok, Some(l2)) => e.1.push(l2),
+                    _ => {
+                        if message.is_empty() {
+                            message = format!("{}: {}", r.status.as_str(), r.message);
+                        }
+                    }
+                }
+            }
+            let grids: Vec<(u64, f64, f64, f64, usize, usize)> = by_n
+                .into_iter()
+                .map(|(n, (dr, mut v, of))| {
+                    let max = v.iter().copied().fold(f64::NAN, f64::max);
+                    let solved = v.len();
+                    (n, dr, median(&mut v), max, solved, of)
+                })
+                .collect();
+            let dr: Vec<f64> = grids.iter().filter(|g| g.4 > 0).map(|g| g.1).collect();
+            let med: Vec<f64> = grids.iter().filter(|g| g.4 > 0).map(|g| g.2).collect();
+            Placement {
+                problem,
+                label,
+                boundary,
+                grids,
+                order: global_order(&dr, &med).unwrap_or(f64::NAN),
+                message,
+            }
+        })
+        .collect()
+}
+
+fn placement_table(runs: &[RunRecord]) -> (Table, Vec<Placement>) {
+    let stats = placement_stats(runs);
+    let (mut problem, mut label, mut n) = (Vec::new(), Vec::new(), Vec::new());
+    let (mut med, mut ratio, mut solved, mut order, mut status) =
+        (Vec::new(), Vec::new(), Vec::new(), Vec::new(), Vec::new());
+    for s in &stats {
+        for g in &s.grids {
+            problem.push(s.problem.clone());
+            label.push(s.label.clone());
+            n.push(Some(g.0));
+            let some = g.4 > 0;
+            med.push(some.then_some(g.2));
+            ratio.push(some.then_some(g.3 / g.2));
+            solved.push(format!("{}/{}", g.4, g.5));
+            order.push(s.order.is_finite().then_some(s.order));
+            status.push(if g.4 < g.5 {
+                s.message.clone()
+            } else {
+                String::new()
+            });
+        }
+    }
+    let t = Table::new(
+        "beyond-placement",
+        "Random lattice offsets: median L2 error, max/median ratio and the order of the median",
+    )
+    .text("problem", problem)
+    .text("method", label)
+    .count("n", n)
+    .float("median L2", med)
+    .float("max / median", ratio)
+    .text("solved", solved)
+    .float("order of the median", order)
+    .text("status", status)
+    .note("20 offsets per grid, seeded, the same at every grid; statistics over the solved runs")
+    .note("order of the median: least-squares slope of log(median L2) against log dr");
+    (t, stats)
+}
+
+fn placement_findings(stats: &[Placement]) -> String {
+    let mut out = String::from(
+        "| problem | method | max/median, worst grid | order of the median | done-when |\n\
+         |:---|:---|---:|---:|:---|\n",
+    );
+    for s in stats.iter().filter(|s| s.boundary == "lrbp") {
+        let worst = s
+            .grids
+            .iter()
+            .filter(|g| g.4 > 0)
+            .map(|g| g.3 / g.2)
+            .fold(f64::NAN, f64::max);
+        let complete = s.grids.iter().all(|g| g.4 == g.5);
+        let pass = complete && worst <= PLACEMENT_RATIO && s.order >= PLACEMENT_ORDER;
+        let _ = writeln!(
+            out,
+            "| {} | {} | {} | {} | {} |",
+            s.problem,
+            s.label,
+            fmt_f(worst),
+            fmt_f(s.order),
+            if pass { "met" } else { "not met" }
+        );
+    }
+    let _ = writeln!(
+        out,
+        "\nDone-when of the study: for LRBP, a max/median ratio of at most {PLACEMENT_RATIO} at \
+         every grid and an order of the median of at least {PLACEMENT_ORDER}, every run \
+         solved.\n"
+    );
+    out
+}
+
+fn placement_figure(runs: &[RunRecord], dir: &Path) -> Result<Option<FigureFile>, ReportError> {
+    let stats = placement_stats(runs);
+    let mut problems: Vec<&str> = Vec::new();
+    let mut labels: Vec<&str> = Vec::new();
+    for s in &stats {
+        if !problems.contains(&s.problem.as_str()) {
+            problems.push(&s.problem);
+        }
+        if !labels.contains(&s.label.as_str()) {
+            labels.push(&s.label);
+        }
+    }
+    let colour_of = |l: &str| labels.iter().position(|x| *x == l).unwrap_or(0);
+    let panels = problems
+        .iter()
+        .map(|p| {
+            let curves = stats
+                .iter()
+                .filter(|s| s.problem == *p && s.grids.iter().filter(|g| g.4 > 0).count() >= 2)
+                .map(|s| {
+                    let pts = s
+                        .grids
+                        .iter()
+                        .filter(|g| g.4 > 0)
+                        .map(|g| (g.1, g.2))
+                        .collect();
+                    (
+                        format!("{} median", s.label),
+                        colour_of(&s.label),
+                        false,
+                        pts,
+                    )
+                })
+                .collect();
+            (p.to_string(), curves)
+        })
+        .collect::<Vec<_>>();
+    let scatter = problems
+        .iter()
+        .map(|p| {
+            labels
+                .iter()
+                .map(|l| {
+                    let pts = runs
+                        .iter()
+                        .filter(|r| r.problem == *p && r.label == *l && r.status == Status::Ok)
+                        .filter_map(|r| Some((r.dr?, r.l2?)))
+                        .collect();
+                    (colour_of(l), pts)
+                })
+                .collect()
+        })
+        .collect();
+    if panels.iter().all(|p: &(String, Vec<_>)| p.1.is_empty()) {
+        return Ok(None);
+    }
+    let cols = 4.min(panels.len()).max(1);
+    let rows = panels.len().div_ceil(cols);
+    let plot = Panels {
+        title: "Random lattice offsets: every run (dots) and the median (line)".into(),
+        panels,
+        scatter,
+        grid: (rows, cols),
+    };
+    Ok(Some(render(
+        &plot,
+        dir,
+        "beyond-placement",
+        "Relative L2 error against dr over 20 random lattice offsets per grid: each run as a \
+         dot, the median as a line.",
+    )?))
+}
