@@ -13,28 +13,13 @@ use std::sync::Arc;
 
 use bcbench_core::testing::{Case, Series, paper_box, paper_quarter_disc, paper_triangle};
 use bcbench_core::{ConditionKind, InteriorScheme, Plugin, TaylorGreen};
-use bcbench_lrbp::{Lrbp, LrbpParams};
+use bcbench_lrbp::Lrbp;
 
 fn main() {
     let args: Vec<String> = std::env::args().skip(1).collect();
     let shape = args.first().map(String::as_str).unwrap_or("box");
     let scheme = args.get(1).map(String::as_str).unwrap_or("mps");
-    let mut ns: Vec<usize> = Vec::new();
-    let mut overrides = serde_json::Map::new();
-    for a in args.iter().skip(2) {
-        if let Some((k, v)) = a.split_once('=') {
-            let value =
-                serde_json::from_str(v).unwrap_or_else(|_| serde_json::Value::String(v.into()));
-            overrides.insert(k.to_string(), value);
-        } else if let Ok(n) = a.parse() {
-            ns.push(n);
-        }
-    }
-    if ns.is_empty() {
-        ns = vec![21, 41, 81, 161];
-    }
-    let params: LrbpParams =
-        serde_json::from_value(serde_json::Value::Object(overrides)).expect("valid parameters");
+    let (ns, params) = support::example_args(&args, 2, &[21, 41, 81, 161]);
     let domain = match shape {
         "box" => paper_box(),
         "triangle" => paper_triangle(),

@@ -11,6 +11,12 @@
 //! - **G** (Fig. 1a): `s < d_inner·h` in the 3×3 block of some D node (one layer on or just
 //!   outside Γ); closed at its anchor on Γ.
 //!
+//! One exception: a node inside Ω (`0 < s < d_inner·h`) within `h` of a reflex (concave)
+//! vertex is D, not G. Its anchor would sit on a wall next to the vertex, where the balance
+//! region is cut by both walls and the node's own weight in its row is a few per cent of the
+//! row's largest: the node is then barely determined, and the error near the vertex grew to
+//! 20 times its median over lattice offsets (see the crate README).
+//!
 //! Every node of a D node's block is then an unknown, so the Q2 cell (Fig. 2) centred at
 //! any D node is complete. A node within `1e-9 h` of the G/D threshold counts as at it (D or
 //! M): on a cell-centred fluid lattice the first row lies at exactly `h/2` from a
@@ -107,10 +113,22 @@ impl Lattice {
             .collect();
         let inner = (d_inner - 1e-9) * h;
         let outer = s_int + h;
+        let reflex: Vec<Vec2> = domain
+            .vertices()
+            .iter()
+            .filter(|v| v.interior_angle > std::f64::consts::PI + 1e-9)
+            .map(|v| v.position)
+            .collect();
         for k in 0..nx * ny {
             let s = lat.distance[k];
             if s >= inner && s < outer {
                 lat.class[k] = Class::D;
+            } else if s > 1e-9 * h && s < inner {
+                // Inside Ω within h of a reflex vertex: a D node, balanced on its own disc.
+                let x = lat.position(lat.site_of(k));
+                if reflex.iter().any(|v| (x - *v).norm() < h) {
+                    lat.class[k] = Class::D;
+                }
             }
         }
         for k in 0..nx * ny {

@@ -83,3 +83,39 @@ fn l_shape_off_lattice_reflex_corner() {
     let bad = failures(&results);
     assert!(bad.is_empty(), "orders outside {SECOND_ORDER:?}: {bad:?}");
 }
+
+#[test]
+fn a_node_just_inside_next_to_a_reflex_vertex_does_not_spoil_the_solution() {
+    // The battery's pentagon, n = 41, the lattice shifted by [0.5437…, 0.7482…] (the 19th
+    // offset of `experiments/placement.toml`): a background node lies inside Ω, 0.46 h from
+    // a wall and 0.49 h from the reflex vertex (π, 3.6). As a G node its own weight in its
+    // row was 7 % of the row's largest, and the L2 error 9.8e-3, 22 times the median over
+    // the 20 offsets (4.4e-4). As a D node the error is that of the other offsets.
+    use bcbench_core::testing::{Case, notched_pentagon};
+    use bcbench_core::{Expression, Plugin, SplitMix64};
+    let mut rng = SplitMix64::new(1);
+    let mut offset = [0.0; 2];
+    for _ in 0..19 {
+        offset = [rng.next_f64(), rng.next_f64()];
+    }
+    let solution =
+        std::sync::Arc::new(Expression::parse("exp(x/3)*sin(y/2) + x^2/7").expect("valid"));
+    let lrbp = bcbench_lrbp::Lrbp::from_params(Default::default()).expect("defaults");
+    let case = |o: [f64; 2]| {
+        Case::new(
+            notched_pentagon(),
+            solution.clone(),
+            &[ConditionKind::Neumann],
+        )
+        .nodes(41)
+        .offset(o)
+        .run(&lrbp, &support::mps())
+        .expect("solves")
+        .l2
+    };
+    let (shifted, unshifted) = (case(offset), case([0.0, 0.0]));
+    assert!(
+        shifted < 2.0 * unshifted,
+        "offset {offset:?}: L2 {shifted:.3e}, unshifted {unshifted:.3e}"
+    );
+}

@@ -13,3 +13,33 @@ pub fn ls() -> bcbench_ls::LeastSquares {
 pub fn mps() -> bcbench_mps::Mps {
     bcbench_mps::Mps::from_params(Default::default()).expect("default parameters")
 }
+
+/// The command line of an example past its `skip` leading words: the grids (plain numbers,
+/// `default` if none) and the [`bcbench_lrbp::LrbpParams`] built from `KEY=VALUE` words
+/// (JSON values, or strings).
+///
+/// # Panics
+/// If the parameters are not valid, as an example may.
+pub fn example_args(
+    args: &[String],
+    skip: usize,
+    default: &[usize],
+) -> (Vec<usize>, bcbench_lrbp::LrbpParams) {
+    let mut ns: Vec<usize> = Vec::new();
+    let mut overrides = serde_json::Map::new();
+    for a in args.iter().skip(skip) {
+        if let Some((k, v)) = a.split_once('=') {
+            let value =
+                serde_json::from_str(v).unwrap_or_else(|_| serde_json::Value::String(v.into()));
+            overrides.insert(k.to_string(), value);
+        } else if let Ok(n) = a.parse() {
+            ns.push(n);
+        }
+    }
+    if ns.is_empty() {
+        ns = default.to_vec();
+    }
+    let params =
+        serde_json::from_value(serde_json::Value::Object(overrides)).expect("valid parameters");
+    (ns, params)
+}

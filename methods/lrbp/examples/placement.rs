@@ -1,0 +1,246 @@
+//! The spread of LRBP's error with where the lattice sits: 20 seeded random lattice offsets
+//! (the `offset = { random = 20, seed = 1 }` of `experiments/placement.toml`) per grid, on the
+//! conformance battery's pentagon or the L-shape `[0, 2π]² \ [π, 2π]²`, with
+//! `p = exp(x/3) sin(y/2) + x²/7`:
+//!
+//! ```text
+//! cargo run --release -p bcbench-lrbp --example placement -- <pentagon|lshape> <neumann|mixed> <mps|ls> [n ...]
+//! ```
+//!
+//! Prints, per grid, the median L2 error over the offsets, the max/median ratio and the worst
+//! offset with its diagnostics; then the order of the median. `KEY=VALUE` arguments override
+//! [`bcbench_lrbp::LrbpParams`] fields (JSON values).
+
+#[path = "../tests/cases/support.rs"]
+mod support;
+
+use std::f64::consts::PI;
+use std::sync::Arc;
+
+use bcbench_core::testing::{Case, l_shape, notched_pentagon};
+use bcbench_core::{
+    ConditionKind, ExactSolution, Expression, InteriorScheme, Plugin, SplitMix64, global_order,
+};
+use bcbench_lrbp::Lrbp;
+
+/// One solved offset: its L2 error, the offset and the diagnostics.
+type Run = (f64, [f64; 2], Vec<(String, f64)>);
+
+fn main() {
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    let shape = args.first().map(String::as_str).unwrap_or("pentagon");
+    let bc = args.get(1).map(String::as_str).unwrap_or("neumann");
+    let scheme = args.get(2).map(String::as_str).unwrap_or("mps");
+    let (ns, params) = support::example_args(&args, 3, &[21, 41, 81]);
+    let domain = match shape {
+        "pentagon" => notched_pentagon(),
+        "lshape" => l_shape(PI),
+        other => panic!("unknown shape {other}"),
+    };
+    let pieces = domain.pieces().len();
+    let conditions: Vec<ConditionKind> = match bc {
+        "neumann" => vec![ConditionKind::Neumann],
+        "mixed" => (0..pieces)
+            .map(|k| {
+                if k % 2 == 0 {
+                    ConditionKind::Neumann
+                } else {
+                    ConditionKind::Dirichlet
+                }
+            })
+            .collect(),
+        other => panic!("unknown condition {other}"),
+    };
+    let (mps, ls) = (support::mps(), support::ls());
+    let interior: &dyn InteriorScheme = match scheme {
+        "mps" => &mps,
+        "ls" => &ls,
+        other => panic!("unknown scheme {other}"),
+    };
+    let lrbp = Lrbp::from_params(params).expect("valid parameters");
+    let solution = Arc::new(Expression::parse("exp(x/3)*sin(y/2) + x^2/7").expect("valid"));
+    let case_solution = solution.clone();
+    let mut rng = SplitMix64::new(1);
+    let offsets: Vec<[f64; 2]> = (0..20)
+        .map(|_| {
+            let fx = rng.next_f64();
+            [fx, rng.next_f64()]
+        })
+        .collect();
+    let mut drs = Vec::new();
+    let mut medians = Vec::new();
+    for &n in &ns {
+        let mut runs: Vec<Run> = Vec::new();
+        let mut worst_case: Option<bcbench_core::testing::Outcome> = None;
+        for &o in &offsets {
+            let case = Case::new(domain.clone(), solution.clone(), &conditions)
+                .nodes(n)
+                .offset(o);
+            match case.run(&lrbp, interior) {
+                Ok(out) => {
+                    let asm = &out.case.assembled;
+                    let mut weakest = (f64::INFINITY, 0usize);
+                    for k in 0..asm.discretisation.extra.len() {
+                        let u = asm.extra_offset + k;
+                        let row = &asm.system.rows[u];
+                        let d = row.iter().find(|(c, _)| *c == u).map_or(0.0, |t| t.1.abs());
+                        let m = row
+                            .iter()
+                            .filter(|(c, _)| *c < asm.unknowns())
+                            .map(|t| t.1.abs())
+                            .fold(0.0, f64::max);
+                        if d / m < weakest.0 {
+                            weakest = (d / m, k);
+                        }
+                    }
+                    let wn = &asm.discretisation.extra[weakest.1];
+                    let mut diag = out.diagnostics().to_vec();
+                    diag.push(("weakest_own_weight".into(), weakest.0));
+                    diag.push((
+                        format!("weakest_s_dr_{}", wn.class),
+                        domain.signed_distance(wn.position) / out.dr,
+                    ));
+                    runs.push((out.l2, o, diag));
+                    if worst_case.as_ref().is_none_or(|w| w.l2 < out.l2) {
+                        worst_case = Some(out);
+                    }
+                }
+                Err(e) => println!("n = {n}, offset {o:?}: {e}"),
+            }
+        }
+        let mut l2: Vec<f64> = runs.iter().map(|r| r.0).collect();
+        l2.sort_by(f64::total_cmp);
+        let median = 0.5 * (l2[l2.len() / 2] + l2[(l2.len() - 1) / 2]);
+        let worst = runs
+            .iter()
+            .max_by(|a, b| a.0.total_cmp(&b.0))
+            .expect("runs");
+        println!(
+            "n = {n}: median {median:.3e}, max/median {:.2}, worst offset [{:.4}, {:.4}]",
+            worst.0 / median,
+            worst.1[0],
+            worst.1[1]
+        );
+        if std::env::var_os("PLACEMENT_VERBOSE").is_some() {
+            for r in &runs {
+                let n = r.2.len();
+                println!(
+                    "  [{:.4}, {:.4}] {:.3e} {:?}",
+                    r.1[0],
+                    r.1[1],
+                    r.0,
+                    &r.2[n - 2..]
+                );
+            }
+            println!("  worst diagnostics: {:?}", worst.2);
+            if let Some(w) = &worst_case {
+                let ev = &w.case.evaluation;
+                let mut e: Vec<(f64, usize)> = ev
+                    .fluid_num
+                    .iter()
+                    .zip(&ev.fluid_exact)
+                    .enumerate()
+                    .map(|(i, (a, b))| ((a - b).abs(), i))
+                    .collect();
+                e.sort_by(|a, b| b.0.total_cmp(&a.0));
+                println!(
+                    "  multiplier {:?}, residual {:?}, shift {:.3e}",
+                    w.multiplier, w.case.report.residual, ev.shift
+                );
+                let asm = &w.case.assembled;
+                let parts = &w.case.particles;
+                let sol = &case_solution;
+                let mut pos = vec![bcbench_core::Vec2::new(0.0, 0.0); asm.unknowns()];
+                let mut class = vec!["fluid"; asm.unknowns()];
+                for (i, u) in asm.fluid_unknown.iter().enumerate() {
+                    if let Some(u) = u {
+                        pos[*u] = parts.positions[i];
+                    }
+                }
+                for (k, node) in asm.discretisation.extra.iter().enumerate() {
+                    pos[asm.extra_offset + k] = node.position;
+                    class[asm.extra_offset + k] = node.class;
+                }
+                let exact: Vec<f64> = pos.iter().map(|x| sol.value(*x)).collect();
+                let mut trunc: Vec<(f64, usize)> = asm
+                    .system
+                    .rows
+                    .iter()
+                    .take(asm.unknowns())
+                    .enumerate()
+                    .map(|(r, row)| {
+                        let v: f64 = row
+                            .iter()
+                            .filter(|(c, _)| *c < exact.len())
+                            .map(|(c, a)| a * exact[*c])
+                            .sum();
+                        ((v - asm.system.rhs[r]).abs(), r)
+                    })
+                    .collect();
+                trunc.sort_by(|a, b| b.0.total_cmp(&a.0));
+                for (t, r) in trunc.iter().take(8) {
+                    let x = pos[*r];
+                    println!(
+                        "  truncation {t:.3e} row {r} ({}) at ({:.4}, {:.4}), s = {:.3} dr",
+                        class[*r],
+                        x.x,
+                        x.y,
+                        domain.signed_distance(x) / w.dr
+                    );
+                }
+                let mut uerr: Vec<(f64, usize)> = w
+                    .case
+                    .solution
+                    .iter()
+                    .zip(&exact)
+                    .enumerate()
+                    .map(|(u, (a, b))| ((a + ev.shift - b).abs(), u))
+                    .collect();
+                uerr.sort_by(|a, b| b.0.total_cmp(&a.0));
+                for (err, u) in uerr.iter().take(10) {
+                    let x = pos[*u];
+                    println!(
+                        "  unknown error {err:.3e} ({}, u {u}) diag/max {:.3} at ({:.4}, {:.4}), s = {:.3} dr, row {:?}",
+                        class[*u],
+                        {
+                            let row = &asm.system.rows[*u];
+                            let d = row.iter().find(|(c, _)| c == u).map_or(0.0, |t| t.1.abs());
+                            let m = row
+                                .iter()
+                                .filter(|(c, _)| *c < exact.len())
+                                .map(|t| t.1.abs())
+                                .fold(0.0, f64::max);
+                            d / m
+                        },
+                        x.x,
+                        x.y,
+                        domain.signed_distance(x) / w.dr,
+                        asm.system.rows[*u]
+                            .iter()
+                            .map(|(c, a)| (*c, (a * 1e3).round() / 1e3))
+                            .collect::<Vec<_>>()
+                    );
+                }
+                for (err, i) in e.iter().take(5) {
+                    let x = w.case.particles.positions[*i];
+                    println!(
+                        "  error {err:.3e} at ({:.4}, {:.4}), s = {:.3} dr",
+                        x.x,
+                        x.y,
+                        domain.signed_distance(x) / w.dr
+                    );
+                }
+            }
+        }
+        drs.push(case_dr(&domain, n));
+        medians.push(median);
+    }
+    println!(
+        "order of the median: {:.3}",
+        global_order(&drs, &medians).unwrap_or(f64::NAN)
+    );
+}
+
+fn case_dr(domain: &bcbench_core::Domain, n: usize) -> f64 {
+    bcbench_core::Particles::spacing_for_nodes(domain, n).expect("n >= 3")
+}
