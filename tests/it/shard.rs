@@ -130,6 +130,31 @@ fn write_tiny_experiments(dir: &Path) {
              [particles]\ndr = [\"pi/6\"]\n{methods}"
         ),
     );
+    // The three studies of "Beyond the paper", as small.
+    let exact = "[[method]]\nboundary = \"exact\"\ninterior = \"mps\"\n";
+    write(
+        "exact-floor",
+        format!(
+            "[experiment]\nname = \"exact-floor\"\n[[problem]]\nname = \"box\"\n{box_}\n{tg}\n\
+             [particles]\nn = [11, 15]\n{exact}"
+        ),
+    );
+    write(
+        "boundary-order",
+        format!(
+            "[experiment]\nname = \"boundary-order\"\n[[problem]]\nname = \"box\"\n{box_}\n\
+             solution = {{ expression = \"x^3/7 - x^2*y/5 + y/2\" }}\nbc = \"dirichlet\"\n\
+             [particles]\nn = [11, 15]\nlayout = [\"vertex-centred\", \"cell-centred\"]\n\
+             {methods}{exact}"
+        ),
+    );
+    write(
+        "placement",
+        format!(
+            "[experiment]\nname = \"placement\"\n[[problem]]\nname = \"box\"\n{box_}\n{tg}\n\
+             [particles]\nn = [11, 15]\noffset = {{ random = 3, seed = 1 }}\n{methods}"
+        ),
+    );
 }
 
 #[test]
