@@ -10,6 +10,7 @@ mod end_to_end;
 mod failures;
 mod faults;
 mod fuzz;
+mod layouts;
 mod manifest_errors;
 mod pair_orders;
 mod shard;

@@ -27,7 +27,7 @@ pub use krylov::{IterativeParams, KrylovMethod, Preconditioner, Solver};
 pub use linsolve::{LinearSystem, SolveReport, SolveTimings};
 pub use metrics::{ErrorNorms, convergence_orders, global_order, relative_errors};
 pub use neighbours::CellList;
-pub use particles::{LatticeSpec, MAX_LATTICE_SITES, Particles};
+pub use particles::{LatticeSpec, Layout, MAX_LATTICE_SITES, MAX_OFFSET, Particles};
 pub use plugin::{BoundaryPlugin, Capabilities, InteriorPlugin, Plugin, PluginInfo, check_param};
 pub use problem::{BoundaryCondition, ConditionKind, Problem};
 pub use rng::SplitMix64;

@@ -2,7 +2,7 @@
 
 use std::ops::{Bound, RangeBounds};
 
-use crate::{BoundaryTreatment, ConditionKind, Error, InteriorScheme, Piece, Problem};
+use crate::{BoundaryTreatment, ConditionKind, Error, InteriorScheme, Layout, Piece, Problem};
 
 /// What the registry prints about a plugin.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -29,6 +29,10 @@ pub struct Capabilities {
     pub concave_corners: bool,
     /// Irregular (perturbed) fluid particles.
     pub irregular_particles: bool,
+    /// The lattice layout the treatment is designed for: where the conformance battery runs
+    /// it. Every treatment must also run on the other layout (or decline a case with
+    /// [`Error::Unsupported`]). Default [`Layout::VertexCentred`].
+    pub natural_layout: Layout,
 }
 
 impl Default for Capabilities {
@@ -46,6 +50,7 @@ impl Capabilities {
         curved: true,
         concave_corners: true,
         irregular_particles: true,
+        natural_layout: Layout::VertexCentred,
     };
 
     /// Every capability but concave corners: what a treatment declares whose mirror rules

@@ -26,7 +26,7 @@ use std::sync::Arc;
 
 use crate::{
     BoundaryPlugin, ConditionKind, Discretisation, Domain, Error, ErrorNorms, ExactSolution,
-    Expression, InteriorPlugin, InteriorScheme, LatticeSpec, Particles, Plugin, Problem,
+    Expression, InteriorPlugin, InteriorScheme, LatticeSpec, Layout, Particles, Plugin, Problem,
     SchemeContext, Setup, SplitMix64, TaylorGreen, Vec2, global_order, pipeline, shapes,
 };
 
@@ -196,6 +196,10 @@ pub struct Case {
     pub clearance: f64,
     /// Support radius in units of `dr`. Default [`RE_FACTOR`].
     pub re_factor: f64,
+    /// Where the lattice sites sit. Default [`Layout::VertexCentred`].
+    pub layout: Layout,
+    /// Shift of the lattice in units of `dr`. Default `[0, 0]`.
+    pub offset: [f64; 2],
 }
 
 impl Case {
@@ -219,6 +223,8 @@ impl Case {
             seed: regular.seed,
             clearance: regular.clearance,
             re_factor: RE_FACTOR,
+            layout: regular.layout,
+            offset: regular.offset,
         }
     }
 
@@ -257,6 +263,16 @@ impl Case {
         Self { re_factor, ..self }
     }
 
+    /// With the lattice layout `layout`.
+    pub fn layout(self, layout: Layout) -> Self {
+        Self { layout, ..self }
+    }
+
+    /// With the lattice shifted by `offset · dr`.
+    pub fn offset(self, offset: [f64; 2]) -> Self {
+        Self { offset, ..self }
+    }
+
     /// The spacing `dr`.
     ///
     /// # Panics
@@ -276,6 +292,8 @@ impl Case {
             clearance: self.clearance,
             noise: self.noise,
             seed: self.seed,
+            layout: self.layout,
+            offset: self.offset,
         }
     }
 

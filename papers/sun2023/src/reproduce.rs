@@ -218,12 +218,39 @@ label = "MPS-VPM"
             ),
         )
         .unwrap();
+        let exact = "[[method]]\nboundary = \"exact\"\ninterior = \"mps\"\n";
+        std::fs::write(
+            dir.join("exact-floor.toml"),
+            format!(
+                "[experiment]\nname = \"exact-floor\"\n[[problem]]\nname = \"box\"\n{box_}\n\
+                 {tg}\n[particles]\nn = [11, 15, 21]\n{exact}"
+            ),
+        )
+        .unwrap();
+        let cubic = r#"solution = { expression = "x^3/7 - x^2*y/5 + y/2" }"#;
+        std::fs::write(
+            dir.join("boundary-order.toml"),
+            format!(
+                "[experiment]\nname = \"boundary-order\"\n[[problem]]\nname = \"box\"\n\
+                 {box_}\n{cubic}\nbc = \"dirichlet\"\n[particles]\nn = [11, 15]\n\
+                 layout = [\"vertex-centred\", \"cell-centred\"]\n{methods}{exact}"
+            ),
+        )
+        .unwrap();
         std::fs::write(
             dir.join("treatments-noisy.toml"),
             format!(
                 "[experiment]\nname = \"treatments-noisy\"\n[[problem]]\nname = \"box\"\n{box_}\n\
                  {tg}\nbc = \"neumann\"\n[particles]\nn = [13]\nnoise = 0.1\n\
                  seeds = {{ count = 3, first = 1 }}\n{pairs}"
+            ),
+        )
+        .unwrap();
+        std::fs::write(
+            dir.join("placement.toml"),
+            format!(
+                "[experiment]\nname = \"placement\"\n[[problem]]\nname = \"box\"\n{box_}\n\
+                 {tg}\n[particles]\nn = [11, 15]\noffset = {{ random = 3, seed = 1 }}\n{methods}"
             ),
         )
         .unwrap();
@@ -268,6 +295,11 @@ label = "MPS-VPM"
             "## 7. Which wall treatment?",
             "tables/treatments-mps.csv",
             "figures/fig-treatments-cost.png",
+            "## 8. Beyond the paper",
+            "### 8.1 The exact floor",
+            "### 8.2 The boundary treatment's own order",
+            "### 8.3 Where the lattice sits",
+            "figures/beyond-placement.png",
         ] {
             assert!(report.contains(needle), "missing `{needle}` in the report");
         }
