@@ -65,7 +65,7 @@ pub use slurm::{
 pub use store::{
     CacheStats, RECORD_DIGEST_KEY, Store, StoreError, key_of, run_cached, write_atomic,
 };
-pub use summary::{diagnostics, summary};
+pub use summary::{StatusCounts, diagnostics, summary};
 pub use vtk::{VtkError, VtkFiles, export_vtk};
 
 mod case;

@@ -260,24 +260,7 @@ mod tests {
     use super::*;
     use crate::{Manifest, Shard, read_log, run_experiment, run_shard, test_registry};
 
-    const MANIFEST: &str = r#"
-[experiment]
-name = "merge"
-
-[[problem]]
-name = "box"
-shape = { kind = "rectangle", x0 = 0, y0 = 0, x1 = "2*pi", y1 = "2*pi" }
-bc = "neumann"
-
-[particles]
-n = [9, 11, 13]
-seeds = [1, 2]
-noise = 0.1
-
-[[method]]
-boundary = "vpm"
-interior = "mps"
-"#;
+    const MANIFEST: &str = include_str!("../tests/data/merge.toml");
 
     fn scratch(name: &str) -> PathBuf {
         let dir = std::env::temp_dir().join(format!("bcbench-merge-{name}-{}", std::process::id()));

@@ -57,38 +57,36 @@ pub struct OutputFiles {
 /// The cells of one column as a polars column of the column's storage type.
 fn column(c: &RecordColumn, cells: Vec<Cell>) -> Column {
     let name = c.name.into();
+    // A cell of another kind cannot occur (`RunRecord::cells` follows the columns); it
+    // would be stored as empty.
     match c.kind {
         ColumnKind::F64 => Column::new(
             name,
-            cells
-                .into_iter()
-                .map(|x| match x {
-                    Cell::F64(v) => v,
-                    _ => None,
-                })
-                .collect::<Vec<Option<f64>>>(),
+            pick(cells, |x| match x {
+                Cell::F64(v) => v,
+                _ => None,
+            }),
         ),
         ColumnKind::U64 => Column::new(
             name,
-            cells
-                .into_iter()
-                .map(|x| match x {
-                    Cell::U64(v) => v,
-                    _ => None,
-                })
-                .collect::<Vec<Option<u64>>>(),
+            pick(cells, |x| match x {
+                Cell::U64(v) => v,
+                _ => None,
+            }),
         ),
         ColumnKind::Str | ColumnKind::Status | ColumnKind::Json => Column::new(
             name,
-            cells
-                .into_iter()
-                .map(|x| match x {
-                    Cell::Str(s) => s,
-                    _ => String::new(),
-                })
-                .collect::<Vec<String>>(),
+            pick(cells, |x| match x {
+                Cell::Str(s) => s,
+                _ => String::new(),
+            }),
         ),
     }
+}
+
+/// The value `of` each cell.
+fn pick<T>(cells: Vec<Cell>, of: impl Fn(Cell) -> T) -> Vec<T> {
+    cells.into_iter().map(of).collect()
 }
 
 /// The records as a table with one column per [`RunRecord::COLUMNS`] entry, in field order.

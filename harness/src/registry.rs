@@ -373,52 +373,51 @@ impl Registry {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use bcbench_core::{
-        Discretisation, Error, Plugin, SchemeContext, Setup, Stencil, StencilError, Vec2,
-    };
+    use bcbench_core::{Discretisation, Error, SchemeContext, Setup, Stencil, StencilError, Vec2};
 
     struct Null {
-        scale: f64,
+        params: NullParams,
     }
 
-    #[derive(Debug, Default, serde::Serialize, serde::Deserialize)]
+    #[derive(Debug, Clone, Default, serde::Serialize, serde::Deserialize)]
     #[serde(deny_unknown_fields, default)]
     struct NullParams {
         scale: f64,
         extra: bool,
     }
 
+    impl NullParams {
+        fn validate(&self) -> Result<(), Error> {
+            if self.scale < 0.0 {
+                return Err(Error::Parameter {
+                    name: "scale".into(),
+                    message: "must be >= 0".into(),
+                });
+            }
+            Ok(())
+        }
+    }
+
     impl InteriorScheme for Null {
         fn prepare(&self, _: &SchemeContext) -> Result<Box<dyn Stencil + '_>, Error> {
-            Ok(Box::new(Self { scale: self.scale }))
+            let params = self.params.clone();
+            Ok(Box::new(Self { params }))
         }
     }
 
     impl Stencil for Null {
         fn laplacian(&self, _: Vec2, n: &[Vec2], w: &mut Vec<f64>) -> Result<(), StencilError> {
             w.clear();
-            w.resize(n.len(), self.scale);
+            w.resize(n.len(), self.params.scale);
             Ok(())
         }
     }
 
-    impl Plugin for Null {
-        const INFO: PluginInfo = PluginInfo {
-            name: "null",
-            summary: "test",
-            reference: "none",
-        };
-        type Params = NullParams;
-        fn from_params(p: NullParams) -> Result<Self, Error> {
-            if p.scale < 0.0 {
-                return Err(Error::Parameter {
-                    name: "scale".into(),
-                    message: "must be >= 0".into(),
-                });
-            }
-            Ok(Self { scale: p.scale })
-        }
-    }
+    bcbench_core::validated_plugin!(Null(NullParams) {
+        name: "null",
+        summary: "test",
+        reference: "none",
+    });
 
     struct Wall;
 

@@ -312,32 +312,7 @@ mod tests {
     use super::*;
     use crate::test_registry;
 
-    const MANIFEST: &str = r#"
-[experiment]
-name = "split"
-
-[[problem]]
-name = "box"
-shape = { kind = "rectangle", x0 = 0, y0 = 0, x1 = 1, y1 = 1 }
-bc = "neumann"
-
-[[problem]]
-name = "wide"
-shape = { kind = "rectangle", x0 = 0, y0 = 0, x1 = 2, y1 = 1 }
-bc = "dirichlet"
-
-[particles]
-n = [11, 21, 41, 81]
-seeds = [1, 2, 3]
-
-[[method]]
-boundary = "vpm"
-interior = "mps"
-
-[[method]]
-boundary = "lrbp"
-interior = "ls"
-"#;
+    const MANIFEST: &str = include_str!("../tests/data/split.toml");
 
     fn manifest(text: &str) -> Manifest {
         Manifest::parse(Path::new("split.toml"), text, &test_registry()).unwrap()

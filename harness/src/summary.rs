@@ -6,6 +6,42 @@ use std::fmt::Write as _;
 
 use crate::{RunRecord, Status, series};
 
+/// How many run records are ok, failed and skipped; displayed as `N ok, N failed, N skipped`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct StatusCounts {
+    /// Records with [`Status::Ok`].
+    pub ok: usize,
+    /// Records with [`Status::Failed`].
+    pub failed: usize,
+    /// Records with [`Status::Skipped`].
+    pub skipped: usize,
+}
+
+impl StatusCounts {
+    /// The counts of `records`.
+    pub fn of<'a>(records: impl IntoIterator<Item = &'a RunRecord>) -> Self {
+        let mut counts = Self::default();
+        for r in records {
+            match r.status {
+                Status::Ok => counts.ok += 1,
+                Status::Failed => counts.failed += 1,
+                Status::Skipped => counts.skipped += 1,
+            }
+        }
+        counts
+    }
+}
+
+impl std::fmt::Display for StatusCounts {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(
+            f,
+            "{} ok, {} failed, {} skipped",
+            self.ok, self.failed, self.skipped
+        )
+    }
+}
+
 fn mean(values: impl Iterator<Item = Option<f64>>) -> Option<f64> {
     let v: Vec<f64> = values.flatten().filter(|x| x.is_finite()).collect();
     (!v.is_empty()).then(|| v.iter().sum::<f64>() / v.len() as f64)
@@ -133,14 +169,11 @@ pub fn summary(records: &[RunRecord]) -> String {
             num(gi, |v| format!("{v:.4}")),
         );
     }
-    let count = |s: Status| records.iter().filter(|r| r.status == s).count();
     let _ = writeln!(
         out,
-        "\n{} runs: {} ok, {} failed, {} skipped",
+        "\n{} runs: {}",
         records.len(),
-        count(Status::Ok),
-        count(Status::Failed),
-        count(Status::Skipped)
+        StatusCounts::of(records)
     );
     out
 }

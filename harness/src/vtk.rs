@@ -129,21 +129,21 @@ fn f64_array(name: &str, components: usize, values: &[f64]) -> String {
 
 fn i64_array(name: &str, values: &[i64]) -> String {
     let bytes: Vec<u8> = values.iter().flat_map(|v| v.to_le_bytes()).collect();
-    format!(
-        "<DataArray type=\"Int64\" Name=\"{}\" NumberOfTuples=\"{}\" format=\"binary\">{}</DataArray>\n",
-        escape(name),
-        values.len(),
-        binary(&bytes)
-    )
+    int_array("Int64", name, values.len(), &bytes)
 }
 
 fn i32_array(name: &str, values: &[i32]) -> String {
     let bytes: Vec<u8> = values.iter().flat_map(|v| v.to_le_bytes()).collect();
+    int_array("Int32", name, values.len(), &bytes)
+}
+
+/// A one-component integer array of VTK type `vtk_type`: `count` values as little-endian
+/// `bytes`.
+fn int_array(vtk_type: &str, name: &str, count: usize, bytes: &[u8]) -> String {
     format!(
-        "<DataArray type=\"Int32\" Name=\"{}\" NumberOfTuples=\"{}\" format=\"binary\">{}</DataArray>\n",
+        "<DataArray type=\"{vtk_type}\" Name=\"{}\" NumberOfTuples=\"{count}\" format=\"binary\">{}</DataArray>\n",
         escape(name),
-        values.len(),
-        binary(&bytes)
+        binary(bytes)
     )
 }
 

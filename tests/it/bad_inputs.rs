@@ -15,7 +15,7 @@ use std::time::{Duration, Instant};
 
 use serde::Deserialize;
 
-use crate::common::scratch;
+use crate::common::{scratch, write};
 
 /// Per-case wall-clock limit.
 const TIME_LIMIT: Duration = Duration::from_secs(5);
@@ -134,6 +134,24 @@ fn small_set(work: &Path) -> PathBuf {
     set
 }
 
+/// The small manifest after `mib` MiB of comment lines.
+fn after_comments(mib: usize) -> Vec<u8> {
+    let line = format!("# {}\n", "x".repeat(1021));
+    let mut text = line.repeat(mib << 10);
+    text.push_str(SMALL);
+    text.into_bytes()
+}
+
+/// The small manifest with `solution = { expression = "expr" }` on its problem.
+fn with_solution(expr: &str) -> Vec<u8> {
+    SMALL
+        .replace(
+            "[particles]",
+            &format!("solution = {{ expression = \"{expr}\" }}\n[particles]"),
+        )
+        .into_bytes()
+}
+
 /// Makes the input of a `generate` case in `work`; returns the path to pass as `{input}`.
 fn generate(kind: &str, work: &Path) -> PathBuf {
     match kind {
@@ -144,69 +162,34 @@ fn generate(kind: &str, work: &Path) -> PathBuf {
         }
         "missing" => work.join("no-such-file.toml"),
         "binary" => {
-            let f = work.join("binary.toml");
             let bytes: Vec<u8> = (0..4096u32)
                 .map(|i| (i.wrapping_mul(2_654_435_761) >> 13) as u8)
                 .collect();
-            std::fs::write(&f, bytes).unwrap();
-            f
+            write(work, "binary.toml", &bytes)
         }
         "utf16" => {
-            let f = work.join("utf16.toml");
             let mut bytes = vec![0xff, 0xfe];
             for u in SMALL.encode_utf16() {
                 bytes.extend_from_slice(&u.to_le_bytes());
             }
-            std::fs::write(&f, bytes).unwrap();
-            f
+            write(work, "utf16.toml", &bytes)
         }
         "latin1" => {
-            let f = work.join("latin1.toml");
             let mut bytes = SMALL.as_bytes().to_vec();
             bytes.extend_from_slice(b"# caf\xe9\n");
-            std::fs::write(&f, bytes).unwrap();
-            f
+            write(work, "latin1.toml", &bytes)
         }
-        "huge" => {
-            // 20 MiB of comments before a valid manifest: over the 16 MiB cap.
-            let f = work.join("huge.toml");
-            let line = format!("# {}\n", "x".repeat(1021));
-            let mut text = line.repeat(20 << 10);
-            text.push_str(SMALL);
-            std::fs::write(&f, text).unwrap();
-            f
-        }
-        "big-but-allowed" => {
-            // 8 MiB of comments: under the cap, parsed quickly.
-            let f = work.join("big.toml");
-            let line = format!("# {}\n", "x".repeat(1021));
-            let mut text = line.repeat(8 << 10);
-            text.push_str(SMALL);
-            std::fs::write(&f, text).unwrap();
-            f
-        }
+        // 20 MiB of comments before a valid manifest: over the 16 MiB cap.
+        "huge" => write(work, "huge.toml", &after_comments(20)),
+        // 8 MiB of comments: under the cap, parsed quickly.
+        "big-but-allowed" => write(work, "big.toml", &after_comments(8)),
         "long-expression" => {
-            let f = work.join("long-expression.toml");
             let expr = vec!["x"; 200_000].join("+");
-            let text = SMALL.replace(
-                "[particles]",
-                &format!("solution = {{ expression = \"{expr}\" }}\n[particles]"),
-            );
-            std::fs::write(&f, text).unwrap();
-            f
+            write(work, "long-expression.toml", &with_solution(&expr))
         }
         "deep-nesting" => {
-            let f = work.join("deep.toml");
-            let text = SMALL.replace(
-                "[particles]",
-                &format!(
-                    "solution = {{ expression = \"{}x{}\" }}\n[particles]",
-                    "(".repeat(50_000),
-                    ")".repeat(50_000)
-                ),
-            );
-            std::fs::write(&f, text).unwrap();
-            f
+            let expr = format!("{}x{}", "(".repeat(50_000), ")".repeat(50_000));
+            write(work, "deep.toml", &with_solution(&expr))
         }
         "run-log" => small_set(work).join("runs.mcap"),
         "flipped-log" => {
@@ -232,11 +215,7 @@ fn generate(kind: &str, work: &Path) -> PathBuf {
             std::fs::remove_file(set.join("outputs.json")).unwrap();
             set.join("runs.mcap")
         }
-        "text-as-log" => {
-            let f = work.join("runs.mcap");
-            std::fs::write(&f, "not an MCAP file\n").unwrap();
-            f
-        }
+        "text-as-log" => write(work, "runs.mcap", b"not an MCAP file\n"),
         "foreign-results" => {
             // Another experiment's set filed under a paper experiment's name.
             let manifest = work.join("small.toml");

@@ -2,24 +2,19 @@
 
 use std::process::Command;
 
-use crate::common::scratch;
+use crate::common::{fails, scratch, write};
 
 #[test]
 fn bad_manifest_fails_with_a_located_message() {
     let dir = scratch("binary");
-    let file = dir.join("bad.toml");
-    std::fs::write(
-        &file,
-        "[experiment]\nname = \"x\"\n\n[particles]\nn = [11]\nnoise = -1\n",
-    )
-    .unwrap();
-    let out = Command::new(env!("CARGO_BIN_EXE_bcbench"))
-        .args(["run", file.to_str().unwrap(), "--out"])
-        .arg(dir.join("out"))
-        .output()
-        .expect("the binary runs");
-    assert!(!out.status.success());
-    let stderr = String::from_utf8_lossy(&out.stderr);
+    let no_problem = "[experiment]\nname = \"x\"\n\n[particles]\nn = [11]\nnoise = -1\n";
+    let file = write(&dir, "bad.toml", no_problem);
+    let bin = || Command::new(env!("CARGO_BIN_EXE_bcbench"));
+    let stderr = fails(
+        bin()
+            .args(["run", file.to_str().unwrap(), "--out"])
+            .arg(dir.join("out")),
+    );
     // The first problem in file order: [[problem]] is missing before [particles] is read.
     assert!(stderr.contains("bad.toml:"), "{stderr}");
     assert!(
@@ -32,12 +27,7 @@ fn bad_manifest_fails_with_a_located_message() {
     );
 
     std::fs::write(&file, "[experiment]\nname = \"x\"\n[[problem]]\nname = \"b\"\nshape = { kind = \"disc\", centre = [0, 0], radius = 1 }\n[particles]\nn = [11]\nnoise = -1\n[[method]]\nboundary = \"vpm\"\ninterior = \"mps\"\n").unwrap();
-    let out = Command::new(env!("CARGO_BIN_EXE_bcbench"))
-        .args(["run", file.to_str().unwrap()])
-        .output()
-        .unwrap();
-    assert_eq!(out.status.code(), Some(1));
-    let stderr = String::from_utf8_lossy(&out.stderr);
+    let stderr = fails(bin().args(["run", file.to_str().unwrap()]));
     assert!(
         stderr.contains("bad.toml:8:9: `particles.noise`: noise must be >= 0"),
         "{stderr}"

@@ -13,15 +13,21 @@ use bcbench_vpm::{Vpm, VpmParams};
 
 use crate::common::registry;
 
-/// A battery small enough for debug builds: the same checks on coarser grids, fewer seeds.
-fn small() -> Battery {
+/// A battery small enough for debug builds: the same checks on the coarser grids `nodes`,
+/// patch tests on 11 nodes, `seeds` robustness runs on `robustness_nodes`.
+fn coarse(nodes: &[usize], robustness_nodes: usize, seeds: u64) -> Battery {
     Battery {
-        nodes: vec![11, 16, 21],
+        nodes: nodes.to_vec(),
         patch_nodes: 11,
-        robustness_nodes: 16,
-        seeds: 3,
+        robustness_nodes,
+        seeds,
         ..Battery::default()
     }
+}
+
+/// The coarse battery of most tests.
+fn small() -> Battery {
+    coarse(&[11, 16, 21], 16, 3)
 }
 
 fn check(registry: &bcbench_harness::Registry, pair: &Pair, battery: &Battery) -> Scorecard {
@@ -83,12 +89,7 @@ fn a_registered_pair_gets_every_check_with_a_figure() {
 fn a_consistent_pair_is_exact_on_every_patch_test() {
     // LRBP closes the boundary with second-order balances and LS is exact for quadratics:
     // the pair reproduces a quadratic pressure to round-off on any shape.
-    let patch_only = Battery {
-        nodes: vec![11, 13],
-        robustness_nodes: 11,
-        seeds: 1,
-        ..small()
-    };
+    let patch_only = coarse(&[11, 13], 11, 1);
     let card = check(&registry(), &Pair::new("lrbp", "ls"), &patch_only);
     let patch: Vec<_> = card
         .results
@@ -172,12 +173,7 @@ fn declined_checks_are_skipped_with_the_reason() {
 #[test]
 fn the_scorecard_does_not_depend_on_the_thread_count() {
     let registry = registry();
-    let battery = Battery {
-        nodes: vec![11, 13],
-        robustness_nodes: 11,
-        seeds: 2,
-        ..small()
-    };
+    let battery = coarse(&[11, 13], 11, 2);
     let pairs = [Pair::new("vpm", "mps"), Pair::new("mirror", "ls")];
     let run = |threads| {
         rayon::ThreadPoolBuilder::new()

@@ -4,7 +4,7 @@ use std::f64::consts::TAU;
 
 use bcbench_harness::{RunOptions, Status, read_runs, run_cases, write_runs};
 
-use crate::common::{box_manifest, manifest, methods, registry, scratch};
+use crate::common::{box_manifest, entries, manifest, methods, registry, scratch, write};
 
 #[test]
 fn box_run_fills_records_and_writes_one_row_per_run() {
@@ -164,11 +164,7 @@ fn box_run_fills_records_and_writes_one_row_per_run() {
     assert_eq!(lines.count(), records.len());
     let back = read_runs(&files.parquet).expect("parquet reads back");
     assert_eq!(back, records, "parquet round trip is exact");
-    let leftovers: Vec<_> = std::fs::read_dir(&dir)
-        .unwrap()
-        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
-        .filter(|n| n.ends_with(".tmp"))
-        .collect();
+    let leftovers = entries(&dir, |n| n.ends_with(".tmp"));
     assert!(leftovers.is_empty(), "temporary files left: {leftovers:?}");
 }
 
@@ -176,12 +172,8 @@ fn box_run_fills_records_and_writes_one_row_per_run() {
 fn cli_run_writes_the_default_tables_and_prints_the_summary() {
     use clap::Parser as _;
     let dir = scratch("cli-run");
-    let file = dir.join("m.toml");
-    std::fs::write(
-        &file,
-        box_manifest("[11, 21]", "", &methods(&[("vpm", "mps")])),
-    )
-    .unwrap();
+    let text = box_manifest("[11, 21]", "", &methods(&[("vpm", "mps")]));
+    let file = write(&dir, "m.toml", text);
     let out_dir = dir.join("out");
     let cli = bcbench::Cli::parse_from([
         "bcbench",

@@ -4,7 +4,7 @@
 use bcbench_core::{Affine, BoundaryTreatment, Discretisation, Error, NodeRef, Setup};
 use bcbench_harness::{RunOptions, Status, run_cases};
 
-use crate::common::{box_manifest, manifest, methods, registry};
+use crate::common::{box_manifest, manifest, manifest_text, methods, problem, registry};
 
 /// Ties a fluid particle to a particle that does not exist: assembly must reject it.
 struct Broken;
@@ -108,24 +108,22 @@ fn failing_cases_do_not_stop_the_others() {
 #[test]
 fn unsupported_problems_are_skipped_with_the_reason() {
     let registry = registry();
-    let text = r#"
-[experiment]
-name = "l-shape"
-
-[[problem]]
-name = "L"
-shape = { kind = "polygon", vertices = [[0, 0], [2, 0], [2, 1], [1, 1], [1, 2], [0, 2]] }
-solution = { expression = "x^2 - y^2" }
-bc = "dirichlet"
-
-[particles]
-n = [11]
-
-[[method]]
-boundary = "mirror"
-interior = "mps"
-"#;
-    let cases = manifest(text, &registry).cases();
+    let shape =
+        r#"{ kind = "polygon", vertices = [[0, 0], [2, 0], [2, 1], [1, 1], [1, 2], [0, 2]] }"#;
+    let problems = [problem(
+        "L",
+        shape,
+        r#"{ expression = "x^2 - y^2" }"#,
+        "dirichlet",
+    )];
+    let text = manifest_text(
+        "l-shape",
+        &problems,
+        "[11]",
+        "",
+        &methods(&[("mirror", "mps")]),
+    );
+    let cases = manifest(&text, &registry).cases();
     let records = run_cases(&cases, &registry, &RunOptions::default());
     let r = &records[0].0;
     assert_eq!(r.status, Status::Skipped);
@@ -190,30 +188,15 @@ fn a_registered_plugin_that_declines_a_case_is_skipped() {
     // The example ghost treatment supports zero normal gradient only: it declines a Neumann
     // problem with non-zero data (Error::Unsupported) and Dirichlet pieces (capabilities).
     let registry = registry();
-    let text = r#"
-[experiment]
-name = "declines"
-
-[[problem]]
-name = "flux"
-shape = { kind = "rectangle", x0 = 0, y0 = 0, x1 = 1, y1 = 1 }
-solution = { expression = "x^2 + y" }
-bc = "neumann"
-
-[[problem]]
-name = "dirichlet"
-shape = { kind = "rectangle", x0 = 0, y0 = 0, x1 = 1, y1 = 1 }
-solution = { expression = "x^2 + y" }
-bc = "dirichlet"
-
-[particles]
-n = [11]
-
-[[method]]
-boundary = "example-ghost"
-interior = "mps"
-"#;
-    let cases = manifest(text, &registry).cases();
+    let square = r#"{ kind = "rectangle", x0 = 0, y0 = 0, x1 = 1, y1 = 1 }"#;
+    let solution = r#"{ expression = "x^2 + y" }"#;
+    let problems = [
+        problem("flux", square, solution, "neumann"),
+        problem("dirichlet", square, solution, "dirichlet"),
+    ];
+    let pair = methods(&[("example-ghost", "mps")]);
+    let text = manifest_text("declines", &problems, "[11]", "", &pair);
+    let cases = manifest(&text, &registry).cases();
     let records = run_cases(&cases, &registry, &RunOptions::default());
     for (r, fields) in &records {
         assert_eq!(r.status, Status::Skipped, "{}: {}", r.problem, r.message);

@@ -8,40 +8,30 @@ use std::time::{Duration, Instant};
 
 use bcbench_harness::{LOCK_FILE, OUTPUTS_FILE, read_runs, verify_output_set};
 
-use crate::common::scratch;
+use crate::common::{entries, fails, scratch, write};
 
 fn bin() -> Command {
     Command::new(env!("CARGO_BIN_EXE_bcbench"))
 }
 
+/// `name` in `dir`: VPM/MPS on the unit square, with `particles` as its `[particles]` table.
+fn square_manifest(dir: &Path, name: &str, particles: &str) -> PathBuf {
+    let text = format!(
+        "[experiment]\nname = \"faults\"\n[[problem]]\nname = \"box\"\n\
+         shape = {{ kind = \"rectangle\", x0 = 0, y0 = 0, x1 = 1, y1 = 1 }}\n\
+         [particles]\n{particles}\n[[method]]\nboundary = \"vpm\"\ninterior = \"mps\"\n"
+    );
+    write(dir, name, text)
+}
+
 /// Many small cases (perturbed layouts), so that a run lasts long enough to be interrupted.
 fn long_manifest(dir: &Path, seeds: u32) -> PathBuf {
-    let f = dir.join("long.toml");
-    std::fs::write(
-        &f,
-        format!(
-            "[experiment]\nname = \"faults\"\n[[problem]]\nname = \"box\"\n\
-             shape = {{ kind = \"rectangle\", x0 = 0, y0 = 0, x1 = 1, y1 = 1 }}\n\
-             [particles]\nn = [25]\nnoise = 0.1\nseeds = {{ count = {seeds} }}\n\
-             [[method]]\nboundary = \"vpm\"\ninterior = \"mps\"\n"
-        ),
-    )
-    .unwrap();
-    f
+    let particles = format!("n = [25]\nnoise = 0.1\nseeds = {{ count = {seeds} }}");
+    square_manifest(dir, "long.toml", &particles)
 }
 
 fn small_manifest(dir: &Path, n: &str) -> PathBuf {
-    let f = dir.join(format!("small-{}.toml", n.len()));
-    std::fs::write(
-        &f,
-        format!(
-            "[experiment]\nname = \"faults\"\n[[problem]]\nname = \"box\"\n\
-             shape = {{ kind = \"rectangle\", x0 = 0, y0 = 0, x1 = 1, y1 = 1 }}\n\
-             [particles]\nn = {n}\n[[method]]\nboundary = \"vpm\"\ninterior = \"mps\"\n"
-        ),
-    )
-    .unwrap();
-    f
+    square_manifest(dir, &format!("small-{}.toml", n.len()), &format!("n = {n}"))
 }
 
 fn spawn_run(manifest: &Path, out: &Path, extra: &[&str]) -> Child {
@@ -113,33 +103,46 @@ fn ok(o: &Output) -> String {
     String::from_utf8_lossy(&o.stdout).into_owned()
 }
 
-#[test]
-fn kill_9_during_the_compute_loses_no_finished_case() {
-    let dir = scratch("fault-compute");
-    let manifest = long_manifest(&dir, 60);
+/// Starts a run of `seeds` cases under `name`, hands it to `stop` (with the output directory)
+/// once `finished` cases are cached, then reruns: every case is there, each case stored before
+/// the rerun is a cache hit, the set is whole and the lock is released.
+fn stopped_then_rerun(name: &str, seeds: u32, finished: usize, stop: impl FnOnce(Child, &Path)) {
+    let dir = scratch(name);
+    let manifest = long_manifest(&dir, seeds);
     let out = dir.join("results").join("faults");
     let cache = dir.join("results").join("cache");
-    let mut child = spawn_run(&manifest, &out, &[]);
+    let child = spawn_run(&manifest, &out, &[]);
     assert!(
-        wait_for(Duration::from_secs(60), || cache_entries(&cache) >= 3),
+        wait_for(Duration::from_secs(60), || cache_entries(&cache)
+            >= finished),
         "no case finished"
     );
-    child.kill().unwrap(); // SIGKILL
-    child.wait().unwrap();
+    stop(child, &out);
     let stored = cache_entries(&cache);
-    assert!(stored < 60, "the run finished before it was killed");
-    // Nothing was written under the final names, and a rerun resumes.
-    assert!(!out.join(OUTPUTS_FILE).exists());
+    assert!(
+        stored < seeds as usize,
+        "the run finished before it was stopped"
+    );
     let text = ok(&run(&manifest, &out, &[]));
     let (computed, hits) = counts(&text);
-    assert_eq!(computed + hits, 60);
+    assert_eq!(computed + hits, seeds as usize);
     assert!(
         hits >= stored,
-        "{hits} hits, {stored} stored before the kill"
+        "{hits} hits, {stored} stored before the stop"
     );
     let set = verify_output_set(&out).unwrap().expect("a set");
-    assert!(set.files.iter().all(|f| f.rows == 60));
+    assert!(set.files.iter().all(|f| f.rows == seeds as usize));
     assert!(!out.join(LOCK_FILE).exists(), "the lock is released");
+}
+
+#[test]
+fn kill_9_during_the_compute_loses_no_finished_case() {
+    stopped_then_rerun("fault-compute", 60, 3, |mut child, out| {
+        child.kill().unwrap(); // SIGKILL
+        child.wait().unwrap();
+        // Nothing was written under the final names.
+        assert!(!out.join(OUTPUTS_FILE).exists());
+    });
 }
 
 #[test]
@@ -165,13 +168,7 @@ fn a_crash_during_the_writes_never_leaves_a_mixed_set() {
     assert_ne!(std::fs::read(out.join("runs.csv")).unwrap(), before);
     let e = verify_output_set(&out).unwrap_err().to_string();
     assert!(e.contains("did not finish"), "{e}");
-    let o = bin()
-        .arg("inspect")
-        .arg(out.join("runs.mcap"))
-        .output()
-        .unwrap();
-    assert_eq!(o.status.code(), Some(1));
-    let stderr = String::from_utf8_lossy(&o.stderr);
+    let stderr = fails(bin().arg("inspect").arg(out.join("runs.mcap")));
     assert!(
         stderr.contains("input file:") && stderr.contains("outputs.json"),
         "{stderr}"
@@ -188,11 +185,7 @@ fn a_crash_during_the_writes_never_leaves_a_mixed_set() {
     let set = verify_output_set(&out).unwrap().unwrap();
     assert!(set.files.iter().all(|f| f.rows == 2));
     assert_eq!(read_runs(&out.join("runs.parquet")).unwrap().len(), 2);
-    let leftovers: Vec<String> = std::fs::read_dir(&out)
-        .unwrap()
-        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
-        .filter(|n| n.starts_with('.'))
-        .collect();
+    let leftovers = entries(&out, |n| n.starts_with('.'));
     assert!(leftovers.is_empty(), "{leftovers:?}");
 
     // A first run killed after its first rename: a csv and no log. The report and inspect
@@ -207,26 +200,16 @@ fn a_crash_during_the_writes_never_leaves_a_mixed_set() {
 
 #[test]
 fn sigint_then_a_rerun_resumes() {
-    let dir = scratch("fault-sigint");
-    let manifest = long_manifest(&dir, 40);
-    let out = dir.join("results").join("faults");
-    let cache = dir.join("results").join("cache");
-    let mut child = spawn_run(&manifest, &out, &[]);
-    assert!(wait_for(Duration::from_secs(60), || cache_entries(&cache) >= 2));
-    let status = Command::new("kill")
-        .args(["-INT", &child.id().to_string()])
-        .status()
-        .unwrap();
-    assert!(status.success());
-    let status = child.wait().unwrap();
-    assert_eq!(status.code(), Some(130), "interrupted");
-    assert!(!out.join(LOCK_FILE).exists(), "Ctrl-C releases the lock");
-    let stored = cache_entries(&cache);
-    let text = ok(&run(&manifest, &out, &[]));
-    let (computed, hits) = counts(&text);
-    assert_eq!(computed + hits, 40);
-    assert!(hits >= stored);
-    verify_output_set(&out).unwrap().unwrap();
+    stopped_then_rerun("fault-sigint", 40, 2, |mut child, out| {
+        let status = Command::new("kill")
+            .args(["-INT", &child.id().to_string()])
+            .status()
+            .unwrap();
+        assert!(status.success());
+        let status = child.wait().unwrap();
+        assert_eq!(status.code(), Some(130), "interrupted");
+        assert!(!out.join(LOCK_FILE).exists(), "Ctrl-C releases the lock");
+    });
 }
 
 #[test]

@@ -12,21 +12,14 @@ use crate::common::registry;
 
 /// One of a few values for a key, valid and invalid.
 fn value() -> impl Strategy<Value = String> {
+    // The fixed values, each as likely as one of the two generated kinds.
+    let fixed = [
+        "0", "1", "-1", "1e308", "nan", "\"2*pi\"", "\"1/0\"", "\"\"", "[]", "[7, 9]", "{}", "true",
+    ];
     prop_oneof![
-        Just("0".to_string()),
-        Just("1".to_string()),
-        Just("-1".to_string()),
-        Just("1e308".to_string()),
-        Just("nan".to_string()),
-        Just("\"2*pi\"".to_string()),
-        Just("\"1/0\"".to_string()),
-        Just("\"\"".to_string()),
-        Just("[]".to_string()),
-        Just("[7, 9]".to_string()),
-        Just("{}".to_string()),
-        Just("true".to_string()),
-        "[a-z(){}\\[\\]*+/0-9.\" ,=]{0,12}",
-        (-1e3f64..1e3).prop_map(|x| format!("{x}")),
+        12 => proptest::sample::select(fixed.to_vec()).prop_map(String::from),
+        1 => "[a-z(){}\\[\\]*+/0-9.\" ,=]{0,12}",
+        1 => (-1e3f64..1e3).prop_map(|x| format!("{x}")),
     ]
 }
 

@@ -27,9 +27,16 @@ fn vpm() -> String {
     methods(&[("vpm", "mps")])
 }
 
+/// Asserts that the error of `text` starts at its first `needle` and contains every one of
+/// `parts`.
+#[track_caller]
+fn rejected_at(text: &str, needle: &str, parts: &[&str]) {
+    located(error(text), text, needle, parts);
+}
+
 /// Asserts that `err` starts at the first `needle` of `text` and contains every one of `parts`.
 #[track_caller]
-fn rejected_at(err: String, text: &str, needle: &str, parts: &[&str]) {
+fn located(err: String, text: &str, needle: &str, parts: &[&str]) {
     assert!(err.starts_with(&at(text, needle)), "{err}");
     assert_has(&err, parts);
 }
@@ -44,7 +51,6 @@ fn assert_has(err: &str, parts: &[&str]) {
 fn unknown_key_lists_the_valid_ones() {
     let text = box_manifest("[11]", "resolution = 3", &vpm());
     rejected_at(
-        error(&text),
         &text,
         "resolution",
         &[
@@ -69,7 +75,6 @@ fn unknown_key_lists_the_valid_ones() {
 fn wrong_type_names_the_expected_one() {
     let text = box_manifest("[11]", "re_factor = true", &vpm());
     rejected_at(
-        error(&text),
         &text,
         "true",
         &[
@@ -81,7 +86,6 @@ fn wrong_type_names_the_expected_one() {
 
     let text = box_manifest("[11, \"x\"]", "", &vpm());
     rejected_at(
-        error(&text),
         &text,
         "\"x\"",
         &["`particles.n[1]`", "expected an integer", "found string"],
@@ -92,7 +96,6 @@ fn wrong_type_names_the_expected_one() {
 fn unknown_method_lists_the_registered_ones() {
     let text = box_manifest("[11]", "", &methods(&[("vpm", "mps"), ("lbrp", "mps")]));
     rejected_at(
-        error(&text),
         &text,
         "\"lbrp\"",
         &[
@@ -112,7 +115,6 @@ fn unknown_method_lists_the_registered_ones() {
 fn too_few_nodes_is_rejected_where_written() {
     let text = box_manifest("[21, 2]", "", &vpm());
     rejected_at(
-        error(&text),
         &text,
         "2]",
         &["`particles.n[1]`", "n = 2 is too small", "at least 3"],
@@ -123,7 +125,6 @@ fn too_few_nodes_is_rejected_where_written() {
 fn resolutions_too_fine_to_lay_are_rejected_where_written() {
     let text = box_manifest("[21, 4000000000]", "", &vpm());
     rejected_at(
-        error(&text),
         &text,
         "4000000000",
         &[
@@ -150,7 +151,6 @@ fn resolutions_too_fine_to_lay_are_rejected_where_written() {
 fn negative_noise_and_noise_beyond_clearance() {
     let text = box_manifest("[11]", "noise = -0.1", &vpm());
     rejected_at(
-        error(&text),
         &text,
         "-0.1",
         &["`particles.noise`", "must be >= 0", "-0.1"],
@@ -227,7 +227,7 @@ fn plugin_parameters_are_checked_against_the_plugin() {
         "",
         &format!("{head}boundary_params = {{ widht = 1.0 }}\n"),
     );
-    rejected_at(
+    located(
         tuned_error(&text),
         &text,
         "widht",
@@ -244,7 +244,7 @@ fn plugin_parameters_are_checked_against_the_plugin() {
         "",
         &format!("{head}[method.boundary_params]\nlayers = \"two\"\n"),
     );
-    rejected_at(
+    located(
         tuned_error(&text),
         &text,
         "\"two\"",
@@ -260,7 +260,7 @@ fn plugin_parameters_are_checked_against_the_plugin() {
         "",
         &format!("{head}[method.boundary_params]\nwidth = -5.0\n"),
     );
-    rejected_at(
+    located(
         tuned_error(&text),
         &text,
         "-5.0",
@@ -330,7 +330,6 @@ fn solutions_singular_on_the_boundary_or_malformed_are_rejected_where_written() 
     let with = |s: &str| box_manifest("[11]", "", &vpm()).replace("\"taylor-green\"", s);
     let text = with("{ expression = \"1/x\" }");
     rejected_at(
-        error(&text),
         &text,
         "{ expression",
         &["`problem[0].solution`", "p = inf at (0, 0)", "piece 0"],

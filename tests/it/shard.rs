@@ -81,50 +81,13 @@ fn three_shards_of_polygon_mixed_merge_into_the_single_run() {
     assert_eq!(csv.lines().count(), 49);
 }
 
-/// Tiny versions of the paper's three experiments, in a few seconds.
-fn write_tiny_experiments(dir: &Path) {
-    let methods = "[[method]]\nboundary = \"lrbp\"\ninterior = \"ls\"\nlabel = \"LS-LRBP\"\n\n\
-                   [[method]]\nboundary = \"lrbp\"\ninterior = \"mps\"\nlabel = \"MPS-LRBP\"\n\n\
-                   [[method]]\nboundary = \"vpm\"\ninterior = \"mps\"\nlabel = \"MPS-VPM\"\n";
-    let tg = "solution = { kind = \"taylor-green\", rho = 1.0, nu = 1.0, t = 1e-4 }";
-    let box_ = "shape = { kind = \"rectangle\", x0 = 0, y0 = 0, x1 = \"2*pi\", y1 = \"2*pi\" }";
-    std::fs::create_dir_all(dir).unwrap();
-    let write = |name: &str, body: String| {
-        std::fs::write(dir.join(format!("{name}.toml")), body).unwrap();
-    };
-    write(
-        "convergence",
-        format!(
-            "[experiment]\nname = \"convergence\"\n[[problem]]\nname = \"box\"\n{box_}\n{tg}\n\
-             [particles]\nn = [11, 15, 21]\n{methods}"
-        ),
-    );
-    write(
-        "irregular",
-        format!(
-            "[experiment]\nname = \"irregular\"\n[[problem]]\nname = \"box\"\n{box_}\n{tg}\n\
-             [particles]\nn = [13]\nnoise = 0.1\nseeds = {{ count = 3, first = 1 }}\n{methods}"
-        ),
-    );
-    write(
-        "shapes",
-        format!(
-            "[experiment]\nname = \"shapes\"\n[[problem]]\nname = \"triangle\"\n\
-             shape = {{ kind = \"triangle\", a = [0, 0], b = [\"2*pi\", 0], c = [0, \"2*pi\"] }}\n{tg}\n\
-             [[problem]]\nname = \"quarter-disc\"\n\
-             shape = {{ kind = \"sector\", centre = [0, 0], radius = \"2*pi\", theta0 = 0, theta1 = \"pi/2\" }}\n{tg}\n\
-             [particles]\ndr = [\"pi/6\"]\n{methods}"
-        ),
-    );
-}
-
 #[test]
 fn report_and_reproduce_read_merged_directories() {
     let dir = scratch("shard-report");
     let registry = registry();
-    write_tiny_experiments(&dir.join("experiments"));
     let options = ReproduceOptions {
-        experiments: dir.join("experiments"),
+        // Tiny versions of the paper's three experiments, in a few seconds.
+        experiments: root().join("papers/sun2023/tests/data/tiny"),
         results: dir.join("results"),
         reference: root().join("reference"),
         paper: dir.join("paper"),
@@ -152,15 +115,5 @@ fn report_and_reproduce_read_merged_directories() {
     assert!(merged_report.contains("## 1. Convergence"));
 
     // The shards filled the cache: reproduce computes nothing and writes the same report.
-    let mut out = Vec::new();
-    bcbench_sun2023::reproduce(&options, &registry, &mut out).unwrap();
-    let text = String::from_utf8(out).unwrap();
-    assert!(
-        text.lines()
-            .filter(|l| l.contains("cases ("))
-            .all(|l| l.contains(" 0 computed")),
-        "{text}"
-    );
-    let again = std::fs::read_to_string(options.paper.join("REPRODUCTION.md")).unwrap();
-    assert_eq!(merged_report, again);
+    bcbench_sun2023::assert_cached_rerun(&options, &registry, &merged_report);
 }

@@ -18,7 +18,7 @@ pub use report::{
     ERROR_TOLERANCE, EXPERIMENTS, ORDER_TOLERANCE, ReportError, ReportFiles, Studies, build_report,
     report_tables,
 };
-pub use reproduce::{ReproduceOptions, report, reproduce};
+pub use reproduce::{ReproduceOptions, assert_cached_rerun, report, reproduce};
 pub use stats::{
     BOOTSTRAP_RESAMPLES, BOOTSTRAP_SEED, Describe, Paired, WILCOXON_EXACT_MAX, Wilcoxon,
     WilcoxonMethod, bootstrap_mean_ci, describe, median, paired, quantile_sorted, std_dev,

@@ -150,68 +150,37 @@ pub fn report(
     Ok(())
 }
 
+/// For tests of a filled cache: reproduces again, asserts that every experiment line reports
+/// no computed case and that the report reads `report` again.
+///
+/// # Panics
+/// When the run fails, prints no experiment line, computes a case or rewrites another report.
+pub fn assert_cached_rerun(options: &ReproduceOptions, registry: &Registry, report: &str) {
+    let mut out = Vec::new();
+    reproduce(options, registry, &mut out).expect("the rerun succeeds");
+    let text = String::from_utf8(out).expect("the rerun prints text");
+    let experiments: Vec<&str> = text.lines().filter(|l| l.contains(" cases (")).collect();
+    assert!(!experiments.is_empty(), "{text}");
+    assert!(
+        experiments.iter().all(|l| l.contains(" 0 computed")),
+        "{text}"
+    );
+    let again = std::fs::read_to_string(options.paper.join("REPRODUCTION.md"))
+        .expect("the rerun writes the report");
+    assert_eq!(report, again, "the report depends only on the logs");
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    /// A tiny version of the three experiments: the same manifests' shape with coarse grids
-    /// and three seeds, so the whole pipeline runs in seconds in a debug build.
-    fn write_tiny_experiments(dir: &Path) {
-        let methods = r#"
-[[method]]
-boundary = "lrbp"
-interior = "ls"
-label = "LS-LRBP"
-
-[[method]]
-boundary = "lrbp"
-interior = "mps"
-label = "MPS-LRBP"
-
-[[method]]
-boundary = "vpm"
-interior = "mps"
-label = "MPS-VPM"
-"#;
-        let tg = r#"solution = { kind = "taylor-green", rho = 1.0, nu = 1.0, t = 1e-4 }"#;
-        let box_ = r#"shape = { kind = "rectangle", x0 = 0, y0 = 0, x1 = "2*pi", y1 = "2*pi" }"#;
-        std::fs::create_dir_all(dir).unwrap();
-        std::fs::write(
-            dir.join("convergence.toml"),
-            format!(
-                "[experiment]\nname = \"convergence\"\n[[problem]]\nname = \"box\"\n{box_}\n{tg}\n\
-                 [particles]\nn = [11, 15, 21]\n{methods}"
-            ),
-        )
-        .unwrap();
-        std::fs::write(
-            dir.join("irregular.toml"),
-            format!(
-                "[experiment]\nname = \"irregular\"\n[[problem]]\nname = \"box\"\n{box_}\n{tg}\n\
-                 [particles]\nn = [13]\nnoise = 0.1\nseeds = {{ count = 3, first = 1 }}\n{methods}"
-            ),
-        )
-        .unwrap();
-        std::fs::write(
-            dir.join("shapes.toml"),
-            format!(
-                "[experiment]\nname = \"shapes\"\n[[problem]]\nname = \"triangle\"\n\
-                 shape = {{ kind = \"triangle\", a = [0, 0], b = [\"2*pi\", 0], c = [0, \"2*pi\"] }}\n{tg}\n\
-                 [[problem]]\nname = \"quarter-disc\"\n\
-                 shape = {{ kind = \"sector\", centre = [0, 0], radius = \"2*pi\", theta0 = 0, theta1 = \"pi/2\" }}\n{tg}\n\
-                 [particles]\ndr = [\"pi/6\"]\n{methods}"
-            ),
-        )
-        .unwrap();
-    }
 
     #[test]
     fn reproduce_writes_logs_tables_figures_and_report_then_hits_the_cache() {
         let root = std::env::temp_dir().join(format!("bcbench-reproduce-{}", std::process::id()));
         let _ = std::fs::remove_dir_all(&root);
-        write_tiny_experiments(&root.join("experiments"));
         let options = ReproduceOptions {
-            experiments: root.join("experiments"),
+            // Tiny versions of the three experiments: the whole pipeline in seconds.
+            experiments: Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/tiny"),
             results: root.join("results"),
             reference: crate::reference_dir(),
             paper: root.join("paper"),
@@ -280,17 +249,7 @@ label = "MPS-VPM"
         assert!(options.paper.join("tables/table1.parquet").is_file());
 
         // A second run computes nothing and rewrites the same report.
-        let mut out = Vec::new();
-        reproduce(&options, &registry, &mut out).unwrap();
-        let text = String::from_utf8(out).unwrap();
-        assert!(
-            text.lines()
-                .filter(|l| l.contains("cases"))
-                .all(|l| l.contains(" 0 computed")),
-            "{text}"
-        );
-        let again = std::fs::read_to_string(options.paper.join("REPRODUCTION.md")).unwrap();
-        assert_eq!(report, again, "the report depends only on the logs");
+        assert_cached_rerun(&options, &registry, &report);
         let _ = std::fs::remove_dir_all(&root);
     }
 }

@@ -171,66 +171,52 @@ mod tests {
 
     const EPS: f64 = 1e-13;
 
-    fn close(a: &[f64], b: &[f64]) -> bool {
-        a.len() == b.len() && a.iter().zip(b).all(|(x, y)| (x - y).abs() < EPS)
+    /// Asserts that the crossing parameters `got` are `want` to within [`EPS`].
+    #[track_caller]
+    fn assert_close(got: Vec<f64>, want: &[f64]) {
+        let close =
+            got.len() == want.len() && got.iter().zip(want).all(|(x, y)| (x - y).abs() < EPS);
+        assert!(close, "{got:?} != {want:?}");
     }
 
     #[test]
     fn segment_circle_crossings() {
         let s = seg(-2.0, 0.0, 2.0, 0.0);
-        assert!(close(
-            &s.intersect_circle(Vec2::zeros(), 1.0),
-            &[0.25, 0.75]
-        ));
+        assert_close(s.intersect_circle(Vec2::zeros(), 1.0), &[0.25, 0.75]);
         // One crossing inside the segment, the other beyond its end.
-        assert!(close(
-            &s.intersect_circle(Vec2::new(2.0, 0.0), 1.0),
-            &[0.75]
-        ));
+        assert_close(s.intersect_circle(Vec2::new(2.0, 0.0), 1.0), &[0.75]);
         // Tangent: once.
-        assert!(close(
-            &s.intersect_circle(Vec2::new(1.0, 1.0), 1.0),
-            &[0.75]
-        ));
+        assert_close(s.intersect_circle(Vec2::new(1.0, 1.0), 1.0), &[0.75]);
         assert!(s.intersect_circle(Vec2::new(0.0, 1.5), 1.0).is_empty());
         // A 3-4-5 chord: circle of radius 5 at (0, 3) crosses y = 0 at x = ±4.
         let long = seg(-8.0, 0.0, 8.0, 0.0);
-        assert!(close(
-            &long.intersect_circle(Vec2::new(0.0, 3.0), 5.0),
-            &[0.25, 0.75]
-        ));
+        assert_close(
+            long.intersect_circle(Vec2::new(0.0, 3.0), 5.0),
+            &[0.25, 0.75],
+        );
     }
 
     #[test]
     fn arc_circle_crossings() {
         // Unit circle against the circle of radius 1 at (1, 0): crossings at angles ±π/3.
         let upper = arc(0.0, 0.0, 1.0, 0.0, PI);
-        assert!(close(
-            &upper.intersect_circle(Vec2::new(1.0, 0.0), 1.0),
-            &[1.0 / 3.0]
-        ));
+        assert_close(
+            upper.intersect_circle(Vec2::new(1.0, 0.0), 1.0),
+            &[1.0 / 3.0],
+        );
         let full = arc(0.0, 0.0, 1.0, -PI, TAU);
-        assert!(close(
-            &full.intersect_circle(Vec2::new(1.0, 0.0), 1.0),
-            &[1.0 / 3.0, 2.0 / 3.0]
-        ));
+        assert_close(
+            full.intersect_circle(Vec2::new(1.0, 0.0), 1.0),
+            &[1.0 / 3.0, 2.0 / 3.0],
+        );
         // Clockwise arc from π to 0 through the top: the crossing at π/3 has t = 2/3.
         let cw = arc(0.0, 0.0, 1.0, PI, -PI);
-        assert!(close(
-            &cw.intersect_circle(Vec2::new(1.0, 0.0), 1.0),
-            &[2.0 / 3.0]
-        ));
+        assert_close(cw.intersect_circle(Vec2::new(1.0, 0.0), 1.0), &[2.0 / 3.0]);
         // External tangency at (1, 0), reported once, at the arc's start.
         let right = arc(0.0, 0.0, 1.0, -FRAC_PI_2, PI);
-        assert!(close(
-            &right.intersect_circle(Vec2::new(3.0, 0.0), 2.0),
-            &[0.5]
-        ));
+        assert_close(right.intersect_circle(Vec2::new(3.0, 0.0), 2.0), &[0.5]);
         // Internal tangency: circle of radius 0.5 at (0.5, 0) touches at (1, 0).
-        assert!(close(
-            &right.intersect_circle(Vec2::new(0.5, 0.0), 0.5),
-            &[0.5]
-        ));
+        assert_close(right.intersect_circle(Vec2::new(0.5, 0.0), 0.5), &[0.5]);
         // Disjoint, nested, concentric.
         assert!(right.intersect_circle(Vec2::new(5.0, 0.0), 1.0).is_empty());
         assert!(right.intersect_circle(Vec2::new(0.1, 0.0), 0.2).is_empty());
@@ -240,30 +226,21 @@ mod tests {
     #[test]
     fn segment_ray_crossings() {
         let s = seg(1.0, -1.0, 1.0, 1.0);
-        assert!(close(
-            &s.intersect_ray(Vec2::zeros(), Vec2::new(1.0, 0.0)),
-            &[1.0]
-        ));
+        assert_close(s.intersect_ray(Vec2::zeros(), Vec2::new(1.0, 0.0)), &[1.0]);
         assert!(
             s.intersect_ray(Vec2::zeros(), Vec2::new(-1.0, 0.0))
                 .is_empty()
         );
         let diag = Vec2::new(1.0, 1.0).normalize();
-        assert!(close(&s.intersect_ray(Vec2::zeros(), diag), &[2f64.sqrt()]));
+        assert_close(s.intersect_ray(Vec2::zeros(), diag), &[2f64.sqrt()]);
         assert!(
             s.intersect_ray(Vec2::new(0.0, 2.0), Vec2::new(1.0, 0.0))
                 .is_empty()
         );
         // Along the segment: the ends of the overlap.
         let up = Vec2::new(0.0, 1.0);
-        assert!(close(
-            &s.intersect_ray(Vec2::new(1.0, -3.0), up),
-            &[2.0, 4.0]
-        ));
-        assert!(close(
-            &s.intersect_ray(Vec2::new(1.0, 0.0), up),
-            &[0.0, 1.0]
-        ));
+        assert_close(s.intersect_ray(Vec2::new(1.0, -3.0), up), &[2.0, 4.0]);
+        assert_close(s.intersect_ray(Vec2::new(1.0, 0.0), up), &[0.0, 1.0]);
         assert!(s.intersect_ray(Vec2::new(1.0, 2.0), up).is_empty());
         // Parallel, not collinear.
         assert!(s.intersect_ray(Vec2::new(0.0, -3.0), up).is_empty());
@@ -276,18 +253,15 @@ mod tests {
         // From below the circle, upwards through x = 0.5: enters the lower half (not on the
         // arc), leaves through the upper half at y = √3/2.
         let d = upper.intersect_ray(Vec2::new(0.5, -2.0), Vec2::new(0.0, 1.0));
-        assert!(close(&d, &[2.0 + 0.75f64.sqrt()]));
+        assert_close(d, &[2.0 + 0.75f64.sqrt()]);
         // Along the x axis from the left: meets the arc's two ends.
-        assert!(close(
-            &upper.intersect_ray(Vec2::new(-3.0, 0.0), x),
-            &[2.0, 4.0]
-        ));
+        assert_close(upper.intersect_ray(Vec2::new(-3.0, 0.0), x), &[2.0, 4.0]);
         // From the centre: one crossing at distance 1, in direction π/4.
         let diag = Vec2::new(1.0, 1.0).normalize();
-        assert!(close(&upper.intersect_ray(Vec2::zeros(), diag), &[1.0]));
+        assert_close(upper.intersect_ray(Vec2::zeros(), diag), &[1.0]);
         assert!(upper.intersect_ray(Vec2::zeros(), -diag).is_empty());
         // Tangent to the top: once.
-        assert!(close(&upper.intersect_ray(Vec2::new(-2.0, 1.0), x), &[2.0]));
+        assert_close(upper.intersect_ray(Vec2::new(-2.0, 1.0), x), &[2.0]);
         // Pointing away.
         assert!(upper.intersect_ray(Vec2::new(3.0, 0.5), x).is_empty());
     }
@@ -297,17 +271,13 @@ mod tests {
         // y = 0.4 touches the circle of radius 0.3 about (0.1, 0.7) at x = 0.1; the computed
         // discriminant is 9e-16, not zero.
         let s = seg(-1.0, 0.4, 1.0, 0.4);
-        assert!(close(
-            &s.intersect_circle(Vec2::new(0.1, 0.7), 0.3),
-            &[0.55]
-        ));
+        assert_close(s.intersect_circle(Vec2::new(0.1, 0.7), 0.3), &[0.55]);
         // Externally tangent circles whose computed gap is +6e-17 and −2e-16.
         for (th, big, small) in [(0.7f64, 0.3, 0.2), (0.3, 1.3, 0.45)] {
             let c = Vec2::new(0.1, 0.2);
             let a = arc(c.x, c.y, big, -PI, TAU);
             let other = c + Vec2::new(th.cos(), th.sin()) * (big + small);
-            let t = a.intersect_circle(other, small);
-            assert!(close(&t, &[(th + PI) / TAU]), "{t:?}");
+            assert_close(a.intersect_circle(other, small), &[(th + PI) / TAU]);
         }
     }
 }

@@ -330,28 +330,30 @@ mod tests {
         assert!(check_chain(&[c(0.0), c(PI)]).is_ok());
     }
 
+    /// A U shape; its inner floor, piece 4, runs from (2, 1) to (1, 1).
+    const U: [(f64, f64); 8] = [
+        (0.0, 0.0),
+        (3.0, 0.0),
+        (3.0, 2.0),
+        (2.0, 2.0),
+        (2.0, 1.0),
+        (1.0, 1.0),
+        (1.0, 2.0),
+        (0.0, 2.0),
+    ];
+
+    /// The floor of [`U`] as an arc through (2, 1) and (1, 1) with centre (1.5, k), bulging
+    /// down to y = k − r.
+    fn floor(k: f64) -> Piece {
+        let radius = (0.25 + (1.0 - k) * (1.0 - k)).sqrt();
+        let alpha = (1.0 - k).atan2(0.5);
+        arc_piece(Vec2::new(1.5, k), radius, alpha, -(PI + 2.0 * alpha))
+    }
+
     #[test]
     fn touching_non_adjacent_pieces_are_rejected() {
-        // A U shape; its inner floor, piece 4, runs from (2, 1) to (1, 1).
-        let u = [
-            (0.0, 0.0),
-            (3.0, 0.0),
-            (3.0, 2.0),
-            (2.0, 2.0),
-            (2.0, 1.0),
-            (1.0, 1.0),
-            (1.0, 2.0),
-            (0.0, 2.0),
-        ];
-        let p = chain(&u);
+        let p = chain(&U);
         assert!(check_chain(&p).is_ok());
-        // The floor as an arc through (2, 1) and (1, 1) with centre (1.5, k), bulging down to
-        // y = k − r.
-        let floor = |k: f64| {
-            let radius = (0.25 + (1.0 - k) * (1.0 - k)).sqrt();
-            let alpha = (1.0 - k).atan2(0.5);
-            arc_piece(Vec2::new(1.5, k), radius, alpha, -(PI + 2.0 * alpha))
-        };
         let mut q = p.clone();
         q[4] = floor(0.7);
         assert!(check_chain(&q).is_ok());
@@ -388,24 +390,11 @@ mod tests {
 
     #[test]
     fn near_touches_are_rejected() {
-        // The U shape of the previous test with a floor arc whose lowest point hovers `gap`
-        // above the bottom wall: no crossing, only the common normal finds the contact.
-        let u = [
-            (0.0, 0.0),
-            (3.0, 0.0),
-            (3.0, 2.0),
-            (2.0, 2.0),
-            (2.0, 1.0),
-            (1.0, 1.0),
-            (1.0, 2.0),
-            (0.0, 2.0),
-        ];
-        let mut p = chain(&u);
+        // The U shape with a floor arc whose lowest point hovers `gap` above the bottom
+        // wall: no crossing, only the common normal finds the contact.
+        let mut p = chain(&U);
         for (gap, ok) in [(1e-6, true), (1e-11, false)] {
-            let k: f64 = (1.25 - gap * gap) / (2.0 - 2.0 * gap);
-            let radius = (0.25 + (1.0 - k) * (1.0 - k)).sqrt();
-            let alpha = (1.0 - k).atan2(0.5);
-            p[4] = arc_piece(Vec2::new(1.5, k), radius, alpha, -(PI + 2.0 * alpha));
+            p[4] = floor((1.25 - gap * gap) / (2.0 - 2.0 * gap));
             assert_eq!(check_chain(&p).is_ok(), ok, "gap {gap}");
         }
     }

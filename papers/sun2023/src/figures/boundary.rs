@@ -6,7 +6,9 @@ use std::path::Path;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
-use super::{Drawn, FONT, FigureError, FigureFile, Plot, colour, find, legend, render};
+use super::{
+    Drawn, FONT, FigureError, FigureFile, Plot, colour, find, labelled_line, legend, render,
+};
 use crate::{LoggedRun, RunRecord, Status};
 
 struct Panel {
@@ -56,10 +58,7 @@ impl Panel {
             .enumerate()
             .map(|(i, v)| (i as f64 + 1.0, *v))
             .collect();
-        chart
-            .draw_series(LineSeries::new(exact, BLACK.stroke_width(2)))?
-            .label("exact")
-            .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], BLACK.stroke_width(2)));
+        labelled_line(&mut chart, exact, BLACK, 2, "exact")?;
         let col = self.colour;
         chart
             .draw_series(

@@ -6,7 +6,9 @@ use std::path::Path;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
-use super::{Drawn, FONT, FigureError, FigureFile, Plot, colour, legend, render, tick};
+use super::{
+    Drawn, FONT, FigureError, FigureFile, Plot, colour, labelled_line, legend, render, tick,
+};
 use crate::{LoggedRun, RunRecord, series};
 
 /// One method's curve: label and (dr, L2, L∞) points, coarsest first.
@@ -80,12 +82,7 @@ impl Convergence {
                 .map(|p| (p.0, value(p)))
                 .filter(|(h, e)| *h > 0.0 && *e > 0.0)
                 .collect();
-            chart
-                .draw_series(LineSeries::new(pts.clone(), col.stroke_width(2)))?
-                .label(c.label.clone())
-                .legend(move |(x, y)| {
-                    PathElement::new(vec![(x, y), (x + 20, y)], col.stroke_width(2))
-                });
+            labelled_line(&mut chart, pts.clone(), col, 2, c.label.clone())?;
             chart.draw_series(pts.iter().map(|p| Circle::new(*p, 4, col.filled())))?;
         }
         legend(&mut chart, SeriesLabelPosition::LowerRight, 0.9, 13)

@@ -97,6 +97,44 @@ where
     Ok(())
 }
 
+/// Draws a line through `points` in `colour` at `width`, with a legend entry `label` (a line of
+/// width 2).
+pub(crate) fn labelled_line<'a, DB, CT>(
+    chart: &mut ChartContext<'a, DB, CT>,
+    points: Vec<(f64, f64)>,
+    colour: RGBColor,
+    width: u32,
+    label: impl Into<String>,
+) -> Drawn
+where
+    DB: DrawingBackend + 'a,
+    DB::ErrorType: 'static,
+    CT: plotters::coord::CoordTranslate<From = (f64, f64)>,
+{
+    chart
+        .draw_series(LineSeries::new(points, colour.stroke_width(width)))?
+        .label(label)
+        .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], colour.stroke_width(2)));
+    Ok(())
+}
+
+/// Fills `root` white, draws `plot` on it and presents it.
+fn draw_on<DB: DrawingBackend>(
+    plot: &impl Plot,
+    root: &DrawingArea<DB, Shift>,
+) -> Result<(), String>
+where
+    DB::ErrorType: 'static,
+{
+    let drawn: Drawn = (|| {
+        root.fill(&WHITE)?;
+        plot.draw(root)?;
+        root.present()?;
+        Ok(())
+    })();
+    drawn.map_err(|e| e.to_string())
+}
+
 /// Registers the embedded DejaVu Sans as the `sans-serif` family, once.
 fn register_fonts() -> Result<(), String> {
     static DONE: OnceLock<Result<(), String>> = OnceLock::new();
@@ -143,25 +181,13 @@ pub(crate) fn render(
     let mut rgb = vec![0u8; size.0 as usize * size.1 as usize * 3];
     {
         let root = BitMapBackend::with_buffer(&mut rgb, size).into_drawing_area();
-        let drawn: Drawn = (|| {
-            root.fill(&WHITE)?;
-            plot.draw(&root)?;
-            root.present()?;
-            Ok(())
-        })();
-        drawn.map_err(|e| e.to_string()).map_err(fail(&png_path))?;
+        draw_on(plot, &root).map_err(fail(&png_path))?;
     }
     let png = encode_png(&rgb, size).map_err(fail(&png_path))?;
     let mut svg = String::new();
     {
         let root = SVGBackend::with_string(&mut svg, size).into_drawing_area();
-        let drawn: Drawn = (|| {
-            root.fill(&WHITE)?;
-            plot.draw(&root)?;
-            root.present()?;
-            Ok(())
-        })();
-        drawn.map_err(|e| e.to_string()).map_err(fail(&svg_path))?;
+        draw_on(plot, &root).map_err(fail(&svg_path))?;
     }
     for (path, bytes) in [(&png_path, png), (&svg_path, svg.into_bytes())] {
         crate::write_atomic(path, &bytes).map_err(|e| fail(path)(e.to_string()))?;

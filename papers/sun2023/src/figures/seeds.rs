@@ -7,7 +7,7 @@ use std::path::Path;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
-use super::{Drawn, FONT, FigureError, FigureFile, Plot, colour, legend, render};
+use super::{Drawn, FONT, FigureError, FigureFile, Plot, colour, labelled_line, legend, render};
 use crate::stats::describe;
 use crate::tables::{PaperMethod, Reference};
 use crate::{LoggedRun, Status};
@@ -75,12 +75,7 @@ impl Seeds {
         for (i, m) in self.methods.iter().enumerate() {
             let col = colour::series(i);
             let pts: Vec<(f64, f64)> = m.errors.iter().map(|e| (e.0 as f64, e.1)).collect();
-            chart
-                .draw_series(LineSeries::new(pts.clone(), col.stroke_width(1)))?
-                .label(m.label.clone())
-                .legend(move |(x, y)| {
-                    PathElement::new(vec![(x, y), (x + 20, y)], col.stroke_width(2))
-                });
+            labelled_line(&mut chart, pts.clone(), col, 1, m.label.clone())?;
             chart.draw_series(pts.iter().map(|p| Circle::new(*p, 3, col.filled())))?;
         }
         legend(&mut chart, SeriesLabelPosition::UpperRight, 0.9, 13)

@@ -13,6 +13,7 @@ use super::shapes::shapes_findings;
 use crate::stats::paired;
 use crate::tables::{Reference, Table};
 use crate::{FigureFile, LoggedRun, RunRecord, Status};
+use bcbench_harness::StatusCounts;
 
 /// Everything the document shows.
 pub(crate) struct Inputs<'a> {
@@ -90,6 +91,27 @@ fn figure(out: &mut String, inputs: &Inputs<'_>, name: &str) {
 
 fn table<'a>(inputs: &'a Inputs<'_>, name: &str) -> Option<&'a Table> {
     inputs.tables.iter().find(|t| t.name == name)
+}
+
+/// The results of one section: its `tables` that were written, a findings table per entry
+/// of `findings`, then its `figures` that were drawn.
+fn results(
+    out: &mut String,
+    inputs: &Inputs<'_>,
+    given: &mut BTreeMap<String, String>,
+    tables: &[&str],
+    findings: &[&[Finding]],
+    figures: &[&str],
+) {
+    for name in tables {
+        table_block(out, inputs, name);
+    }
+    for f in findings {
+        findings_table(out, f, given);
+    }
+    for name in figures {
+        figure(out, inputs, name);
+    }
 }
 
 fn table_block(out: &mut String, inputs: &Inputs<'_>, name: &str) {
@@ -174,14 +196,11 @@ fn parameters(out: &mut String, runs: &[LoggedRun]) {
     for m in methods {
         let _ = writeln!(out, "  - {m}");
     }
-    let count = |s: Status| ok.iter().filter(|r| r.status == s).count();
     let _ = writeln!(
         out,
-        "- runs: {} ({} ok, {} failed, {} skipped)\n",
+        "- runs: {} ({})\n",
         ok.len(),
-        count(Status::Ok),
-        count(Status::Failed),
-        count(Status::Skipped)
+        StatusCounts::of(ok.iter().copied())
     );
     for r in ok.iter().filter(|r| r.status != Status::Ok) {
         let _ = writeln!(
@@ -336,12 +355,14 @@ pub(crate) fn render(inputs: &Inputs<'_>) -> String {
     out.push_str(
         "The paper's Table 1 next to ours, order by order (the paper's LS column is LS-LRBP):\n\n",
     );
-    table_block(&mut out, inputs, "table1-side-by-side");
-    table_block(&mut out, inputs, "table1-summary");
-    findings_table(&mut out, &t1, &mut given);
-    findings_table(&mut out, &s31, &mut given);
-    figure(&mut out, inputs, "fig4-layout");
-    figure(&mut out, inputs, "fig5-convergence");
+    results(
+        &mut out,
+        inputs,
+        &mut given,
+        &["table1-side-by-side", "table1-summary"],
+        &[&t1, &s31],
+        &["fig4-layout", "fig5-convergence"],
+    );
     out.push_str(
         "Errors and orders of every method and grid are in `tables/table1.csv` (and `.parquet`, \
          `.md`).\n\n",
@@ -365,20 +386,25 @@ pub(crate) fn render(inputs: &Inputs<'_>) -> String {
     if let Some(h) = lrbp_against_vpm(&irr, reference) {
         let _ = writeln!(out, "{h}\n");
     }
-    table_block(&mut out, inputs, "irregular-stats");
-    table_block(&mut out, inputs, "irregular-paired");
-    findings_table(&mut out, &s32, &mut given);
-    figure(&mut out, inputs, "fig6-layout-irregular");
-    figure(&mut out, inputs, "fig7-seeds");
-    figure(&mut out, inputs, "fig8-maps");
+    results(
+        &mut out,
+        inputs,
+        &mut given,
+        &["irregular-stats", "irregular-paired"],
+        &[&s32],
+        &["fig6-layout-irregular", "fig7-seeds", "fig8-maps"],
+    );
 
     out.push_str("## 3. Other boundary shapes (Section 3.3, Figs. 9–11)\n\n");
     parameters(&mut out, &s.shapes);
-    table_block(&mut out, inputs, "shapes-boundary");
-    findings_table(&mut out, &s33, &mut given);
-    figure(&mut out, inputs, "fig9-layout-shapes");
-    figure(&mut out, inputs, "fig10-boundary");
-    figure(&mut out, inputs, "fig11-error-maps");
+    results(
+        &mut out,
+        inputs,
+        &mut given,
+        &["shapes-boundary"],
+        &[&s33],
+        &["fig9-layout-shapes", "fig10-boundary", "fig11-error-maps"],
+    );
 
     out.push_str("## 4. The conclusions (Section 4)\n\n");
     findings_table(&mut out, &s4, &mut given);
