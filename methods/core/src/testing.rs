@@ -156,18 +156,32 @@ pub fn notched_pentagon() -> Domain {
     shapes::polygon(&v).expect("the notched pentagon is valid")
 }
 
-/// The L-shape `[0, 2a]² \ [a, 2a]²` of arm width `a`, counter-clockwise from the origin:
-/// one reflex vertex, at `(a, a)` (vertex 3).
+/// The vertices of the L-shape `[0, 2]² \ [1, 2]²`, counter-clockwise from the origin: one
+/// reflex vertex, at `(1, 1)` (vertex 3).
+pub const L_SHAPE: [(f64, f64); 6] = [
+    (0.0, 0.0),
+    (2.0, 0.0),
+    (2.0, 1.0),
+    (1.0, 1.0),
+    (1.0, 2.0),
+    (0.0, 2.0),
+];
+
+/// The L-shape `[0, 2a]² \ [a, 2a]²` of arm width `a` ([`L_SHAPE`] scaled by `a`).
+///
+/// # Panics
+/// When `a` is not positive.
 pub fn l_shape(a: f64) -> Domain {
-    let v = [
-        (0.0, 0.0),
-        (2.0, 0.0),
-        (2.0, 1.0),
-        (1.0, 1.0),
-        (1.0, 2.0),
-        (0.0, 2.0),
-    ];
-    shapes::polygon(&v.map(|(x, y)| Vec2::new(a * x, a * y))).expect("a positive arm width")
+    polygon(&L_SHAPE.map(|(x, y)| (a * x, a * y)))
+}
+
+/// The polygon through `vertices` (counter-clockwise `(x, y)` pairs).
+///
+/// # Panics
+/// When the vertices do not make a valid simple polygon.
+pub fn polygon(vertices: &[(f64, f64)]) -> Domain {
+    let v: Vec<Vec2> = vertices.iter().map(|&(x, y)| Vec2::new(x, y)).collect();
+    shapes::polygon(&v).unwrap_or_else(|e| panic!("invalid test polygon {vertices:?}: {e}"))
 }
 
 /// How fine the lattice is.

@@ -36,17 +36,5 @@ impl Basis for Mls {
 
 #[cfg(test)]
 mod tests {
-    use bcbench_wall_sites::testing::{
-        assert_collinear_falls_back, assert_exact_for_linear_fields,
-    };
-
-    #[test]
-    fn exact_for_linear_fields_on_one_sided_supports() {
-        assert_exact_for_linear_fields(&super::Mls, 11, 1e-10);
-    }
-
-    #[test]
-    fn collinear_neighbours_fall_back_to_shepard() {
-        assert_collinear_falls_back(&super::Mls, 1e-10);
-    }
+    bcbench_wall_sites::basis_tests!(super::Mls, 11, 1e-10);
 }

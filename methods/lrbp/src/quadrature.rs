@@ -272,11 +272,7 @@ mod tests {
         // With `line` points along each edge and `radial` points in t, the rule is exact for
         // polynomials of degree d <= min(2 line − 1, 2 radial − 2): G is a polynomial of degree
         // d along each edge and (x − c) × τ is constant there.
-        let tri = [
-            Vec2::new(0.0, 0.0),
-            Vec2::new(1.0, 0.0),
-            Vec2::new(0.0, 1.0),
-        ];
+        let tri = [(0.0, 0.0), (1.0, 0.0), (0.0, 1.0)].map(|(x, y)| Vec2::new(x, y));
         // ∫∫_T x^a y^b = a! b! / (a + b + 2)! on the unit triangle.
         let fact = |k: u32| (1..=k).map(|i| i as f64).product::<f64>();
         // A centre inside, on an edge, at a vertex and outside (non-star-shaped use).
@@ -309,14 +305,7 @@ mod tests {
     fn polar_rule_on_a_non_star_shaped_polygon() {
         // An L-shape [0,2]² minus [1,2]²: not star-shaped from (1.8, 0.2) (the reflex
         // vertex (1, 1) hides part of it), and ∫∫ (1 + x y²) = 3 + ∫∫ x y².
-        let l = [
-            Vec2::new(0.0, 0.0),
-            Vec2::new(2.0, 0.0),
-            Vec2::new(2.0, 1.0),
-            Vec2::new(1.0, 1.0),
-            Vec2::new(1.0, 2.0),
-            Vec2::new(0.0, 2.0),
-        ];
+        let l = bcbench_core::testing::L_SHAPE.map(|(x, y)| Vec2::new(x, y));
         // ∫∫ x y² over [0,2]² = 2 · 8/3 = 16/3; over [1,2]²: (3/2)(7/3) = 7/2.
         let exact = 3.0 + 16.0 / 3.0 - 3.5;
         let got = polar_polygon(&l, Vec2::new(1.8, 0.2), 3, 3, |x| 1.0 + x.x * x.y * x.y);

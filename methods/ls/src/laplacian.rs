@@ -167,20 +167,26 @@ mod tests {
             .collect()
     }
 
+    /// The weights of the default parameters at the origin for neighbours `nb` within `re`.
+    fn default_weights(nb: &[Vec2], re: f64) -> Vec<f64> {
+        let mut w = Vec::new();
+        laplacian(
+            &LeastSquaresParams::default(),
+            Vec2::zeros(),
+            nb,
+            re,
+            &mut w,
+        )
+        .unwrap();
+        w
+    }
+
     #[test]
     fn neighbours_outside_the_support_get_zero_weight() {
         let mut nb = lattice(2.1, |_| true);
         nb.push(Vec2::new(2.1, 0.0));
         nb.push(Vec2::new(0.0, -3.0));
-        let mut w = Vec::new();
-        laplacian(
-            &LeastSquaresParams::default(),
-            Vec2::zeros(),
-            &nb,
-            2.1,
-            &mut w,
-        )
-        .unwrap();
+        let w = default_weights(&nb, 2.1);
         assert_eq!(w.len(), nb.len());
         assert_eq!(&w[nb.len() - 2..], &[0.0, 0.0]);
     }
@@ -205,15 +211,7 @@ mod tests {
     #[test]
     fn equal_distance_means_equal_weight_on_the_full_lattice() {
         let nb = lattice(3.1, |_| true);
-        let mut w = Vec::new();
-        laplacian(
-            &LeastSquaresParams::default(),
-            Vec2::zeros(),
-            &nb,
-            3.1,
-            &mut w,
-        )
-        .unwrap();
+        let w = default_weights(&nb, 3.1);
         for (i, a) in nb.iter().enumerate() {
             for (j, b) in nb.iter().enumerate() {
                 if (a.norm_squared() - b.norm_squared()).abs() < 1e-12

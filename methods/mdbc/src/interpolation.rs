@@ -48,17 +48,5 @@ impl Basis for CorrectedSph {
 
 #[cfg(test)]
 mod tests {
-    use bcbench_wall_sites::testing::{
-        assert_collinear_falls_back, assert_exact_for_linear_fields,
-    };
-
-    #[test]
-    fn exact_for_linear_fields_on_one_sided_supports() {
-        assert_exact_for_linear_fields(&super::CorrectedSph, 7, 1e-6);
-    }
-
-    #[test]
-    fn collinear_neighbours_fall_back_to_shepard() {
-        assert_collinear_falls_back(&super::CorrectedSph, 1e-6);
-    }
+    bcbench_wall_sites::basis_tests!(super::CorrectedSph, 7, 1e-6);
 }

@@ -435,12 +435,17 @@ mod tests {
 
     #[test]
     fn a_concave_corner_is_unsupported() {
-        let l = testing::l_shape(1.0);
-        let err = Case::new(l, X, vec![Neumann], 21, 0.0)
+        assert_unsupported(testing::l_shape(1.0), 21, "concave");
+    }
+
+    /// Asserts that imaging the Neumann `domain` at `n` nodes is `Unsupported`, saying `why`.
+    #[track_caller]
+    fn assert_unsupported(domain: Domain, n: usize, why: &str) {
+        let err = Case::new(domain, X, vec![Neumann], n, 0.0)
             .images()
             .unwrap_err();
         assert!(
-            matches!(err, Error::Unsupported { .. }) && err.to_string().contains("concave"),
+            matches!(err, Error::Unsupported { .. }) && err.to_string().contains(why),
             "{err}"
         );
     }
@@ -478,12 +483,6 @@ mod tests {
                 .iter()
                 .all(|v| v.interior_angle < std::f64::consts::PI + ANGLE_TOL)
         );
-        let err = Case::new(fin, X, vec![Neumann], 41, 0.0)
-            .images()
-            .unwrap_err();
-        assert!(
-            matches!(err, Error::Unsupported { .. }) && err.to_string().contains("inside"),
-            "{err}"
-        );
+        assert_unsupported(fin, 41, "inside");
     }
 }

@@ -79,6 +79,7 @@ pub(crate) fn point_image(vertex: Vec2, x: Vec2) -> Vec2 {
 mod tests {
     use super::*;
     use bcbench_core::shapes;
+    use bcbench_core::testing::polygon;
     use std::f64::consts::{FRAC_PI_2, TAU};
 
     fn close(a: Vec2, b: Vec2) -> bool {
@@ -104,14 +105,7 @@ mod tests {
     #[test]
     fn a_foot_beyond_the_end_of_a_piece_is_not_faced() {
         // A box with one corner cut off by a short edge.
-        let d = shapes::polygon(&[
-            Vec2::new(0.0, 0.0),
-            Vec2::new(4.0, 0.0),
-            Vec2::new(4.0, 1.0),
-            Vec2::new(3.5, 1.5),
-            Vec2::new(0.0, 1.5),
-        ])
-        .unwrap();
+        let d = polygon(&[(0.0, 0.0), (4.0, 0.0), (4.0, 1.0), (3.5, 1.5), (0.0, 1.5)]);
         // Piece 2 runs (4,1) → (3.5,1.5); from (1, 0.5) its line foot lies far beyond it.
         assert!(reflect(&d, 2, Vec2::new(1.0, 0.5)).is_none());
         // From (3.6, 1.1) the foot (3.75, 1.25) is on it.
@@ -138,17 +132,16 @@ mod tests {
     #[test]
     fn a_piece_hidden_behind_another_is_not_faced() {
         // A box split by a thin fin rising from the bottom: x = 1 ± 0.05, up to y = 1.
-        let d = shapes::polygon(&[
-            Vec2::new(0.0, 0.0),
-            Vec2::new(0.95, 0.0),
-            Vec2::new(0.95, 1.0),
-            Vec2::new(1.05, 1.0),
-            Vec2::new(1.05, 0.0),
-            Vec2::new(2.0, 0.0),
-            Vec2::new(2.0, 2.0),
-            Vec2::new(0.0, 2.0),
-        ])
-        .unwrap();
+        let d = polygon(&[
+            (0.0, 0.0),
+            (0.95, 0.0),
+            (0.95, 1.0),
+            (1.05, 1.0),
+            (1.05, 0.0),
+            (2.0, 0.0),
+            (2.0, 2.0),
+            (0.0, 2.0),
+        ]);
         let x = Vec2::new(0.6, 0.5);
         // Piece 1 is the fin's left face; piece 5, the right wall, lies behind the fin.
         assert!(reflect(&d, 1, x).is_some());

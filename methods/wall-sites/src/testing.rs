@@ -163,6 +163,25 @@ pub fn assert_dirichlet_second_order<B: BoundaryPlugin>(study: &WallStudy<B>) {
     );
 }
 
+/// Defines the unit tests of an interpolation [`Basis`] `$basis` whose fits are refused below
+/// `$min_rcond`: `exact_for_linear_fields_on_one_sided_supports`
+/// ([`assert_exact_for_linear_fields`] with the perturbation seed `$seed`) and
+/// `collinear_neighbours_fall_back_to_shepard` ([`assert_collinear_falls_back`]).
+#[macro_export]
+macro_rules! basis_tests {
+    ($basis:expr, $seed:expr, $min_rcond:expr) => {
+        #[test]
+        fn exact_for_linear_fields_on_one_sided_supports() {
+            $crate::testing::assert_exact_for_linear_fields(&$basis, $seed, $min_rcond);
+        }
+
+        #[test]
+        fn collinear_neighbours_fall_back_to_shepard() {
+            $crate::testing::assert_collinear_falls_back(&$basis, $min_rcond);
+        }
+    };
+}
+
 /// Defines the end-to-end tests of a mirror-site treatment on the [`WallStudy`] that `$study`
 /// builds, whose parameters `$params` have the fields `support` (in (0.5, 3]), `min_rcond`
 /// and `plane`: the Neumann convergence tests of [`bcbench_core::neumann_order_tests!`],

@@ -7,8 +7,8 @@
 //! n = 41 (orders 1.51, 1.91, 1.99, 2.00 from n = 21 to 321), so the sweep over every
 //! condition and scheme starts at 41.
 
-use bcbench_core::testing::l_shape;
-use bcbench_core::{ConditionKind, InteriorScheme, Vec2, shapes};
+use bcbench_core::testing::{l_shape, polygon};
+use bcbench_core::{ConditionKind, InteriorScheme};
 
 use crate::mixed::{NS, SECOND_ORDER, failures, sweep};
 use crate::support;
@@ -64,15 +64,14 @@ fn l_shape_all_conditions_and_schemes_second_order() {
 fn l_shape_off_lattice_reflex_corner() {
     // A reflex vertex that is no lattice node: (3.1, 2.9).
     use ConditionKind::Neumann as N;
-    let d = shapes::polygon(&[
-        Vec2::new(0.0, 0.0),
-        Vec2::new(6.0, 0.0),
-        Vec2::new(6.0, 2.9),
-        Vec2::new(3.1, 2.9),
-        Vec2::new(3.1, 6.0),
-        Vec2::new(0.0, 6.0),
-    ])
-    .expect("valid L-shape");
+    let d = polygon(&[
+        (0.0, 0.0),
+        (6.0, 0.0),
+        (6.0, 2.9),
+        (3.1, 2.9),
+        (3.1, 6.0),
+        (0.0, 6.0),
+    ]);
     let results = vec![sweep(
         "offset L-shape Neumann LS",
         &d,

@@ -49,28 +49,37 @@ fn mps_neumann_is_first_order_on_the_box_and_the_triangle() {
     }
 }
 
+/// Asserts that `interior` with the mirror treatment converges at second order in L2 on
+/// `domain` with condition `bc`, on [`GRIDS`].
+#[track_caller]
+fn assert_second_order(
+    name: &str,
+    domain: Domain,
+    bc: ConditionKind,
+    interior: &dyn InteriorScheme,
+) {
+    let s = study(name, domain, bc, &GRIDS, interior);
+    assert_order!(s.dr(), s.l2(), 1.8..=2.3, "{name} L2");
+}
+
 #[test]
 fn mps_box_dirichlet_converges_at_second_order() {
-    let s = study(
+    assert_second_order(
         "MPS box Dirichlet",
         paper_box(),
         ConditionKind::Dirichlet,
-        &GRIDS,
         &mps(),
     );
-    assert_order!(s.dr(), s.l2(), 1.8..=2.3, "L2");
 }
 
 #[test]
 fn ls_triangle_neumann_is_second_order() {
-    let s = study(
+    assert_second_order(
         "LS triangle Neumann",
         paper_triangle(),
         ConditionKind::Neumann,
-        &GRIDS,
         &ls(),
     );
-    assert_order!(s.dr(), s.l2(), 1.8..=2.3, "L2");
 }
 
 #[test]
