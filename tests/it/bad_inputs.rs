@@ -180,16 +180,16 @@ fn generate(kind: &str, work: &Path) -> PathBuf {
             write(work, "latin1.toml", &bytes)
         }
         // 20 MiB of comments before a valid manifest: over the 16 MiB cap.
-        "huge" => write(work, "huge.toml", &after_comments(20)),
+        "huge" => write(work, "huge.toml", after_comments(20)),
         // 8 MiB of comments: under the cap, parsed quickly.
-        "big-but-allowed" => write(work, "big.toml", &after_comments(8)),
+        "big-but-allowed" => write(work, "big.toml", after_comments(8)),
         "long-expression" => {
             let expr = vec!["x"; 200_000].join("+");
-            write(work, "long-expression.toml", &with_solution(&expr))
+            write(work, "long-expression.toml", with_solution(&expr))
         }
         "deep-nesting" => {
             let expr = format!("{}x{}", "(".repeat(50_000), ")".repeat(50_000));
-            write(work, "deep.toml", &with_solution(&expr))
+            write(work, "deep.toml", with_solution(&expr))
         }
         "run-log" => small_set(work).join("runs.mcap"),
         "flipped-log" => {
