@@ -96,6 +96,10 @@ pub struct RunRecord {
     pub boundary_l2: Option<f64>,
     /// Relative L∞ error over the treatment's boundary probes.
     pub boundary_linf: Option<f64>,
+    /// Relative L2 error of `∇p` at the fluid particles within `r_e` of the wall: one
+    /// second-order least-squares gradient of the solved fluid pressures, the same for every
+    /// treatment (see `bcbench_core::wall_gradient_error`).
+    pub grad_l2: Option<f64>,
     /// Order of `l2` against the next coarser grid of the series.
     pub order_l2: Option<f64>,
     /// Order of `linf` against the next coarser grid of the series.
@@ -110,6 +114,12 @@ pub struct RunRecord {
     pub multiplier: Option<f64>,
     /// Constant added to the numerical pressure before measuring (pure Neumann).
     pub shift: Option<f64>,
+    /// Estimate of the 1-norm condition number of the matrix solved (bordered for pure
+    /// Neumann), by Hager's estimator on the LU of the solve; a lower bound.
+    pub cond_est: Option<f64>,
+    /// 1 if the matrix solved is symmetric to round-off (`|m_ij − m_ji| <= 1e-12 max|m|`),
+    /// 0 if not.
+    pub symmetric: Option<u64>,
     /// How the case ended.
     pub status: Status,
     /// Why it failed or was skipped; empty when ok.

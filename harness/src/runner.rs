@@ -240,6 +240,9 @@ fn execute(
     record.nnz = Some(report.nnz as u64);
     record.residual = Some(report.residual);
     record.multiplier = report.multiplier;
+    record.cond_est = Some(report.cond_est);
+    record.symmetric = Some(u64::from(report.symmetric));
+    record.grad_l2 = ev.grad_l2;
     record.shift = Some(ev.shift);
     record.l2 = Some(ev.fluid.l2);
     record.linf = Some(ev.fluid.linf);

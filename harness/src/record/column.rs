@@ -335,7 +335,7 @@ mod tests {
         let v = serde_json::to_value(sample()).unwrap();
         let mut keys: Vec<&str> = v.as_object().unwrap().keys().map(String::as_str).collect();
         let mut names: Vec<&str> = RunRecord::COLUMNS.iter().map(|c| c.name).collect();
-        assert_eq!(names.len(), 38);
+        assert_eq!(names.len(), 41);
         assert_eq!(names[..3], ["experiment", "case_id", "series_id"]);
         keys.sort_unstable();
         names.sort_unstable();

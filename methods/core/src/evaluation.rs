@@ -1,6 +1,9 @@
 //! Reading the solution back and measuring it against the exact pressure.
 
-use crate::{Assembled, Error, ErrorNorms, EvaluationError, Particles, Problem, relative_errors};
+use crate::{
+    Assembled, Error, ErrorNorms, EvaluationError, Particles, Problem, SchemeContext,
+    relative_errors, wall_gradient_error,
+};
 
 /// The numerical and exact pressure of one case, and its errors.
 #[derive(Debug, Clone, PartialEq)]
@@ -20,18 +23,33 @@ pub struct Evaluation {
     pub fluid: ErrorNorms,
     /// Relative errors over the boundary probes, if the treatment has any.
     pub boundary: Option<ErrorNorms>,
+    /// Relative L2 error of `∇p` at the fluid particles within `r_e` of the wall, from the
+    /// one least-squares gradient of the solved fluid pressures that every treatment gets
+    /// ([`wall_gradient_error`]); `None` from [`evaluate`], which has no `r_e`, or when no
+    /// such particle has a determined fit.
+    pub grad_l2: Option<f64>,
 }
 
 /// Evaluates the unknowns `x` of an assembled case, and refuses errors that mean nothing:
 /// [`evaluate`], the boundary norms dropped where the exact wall pressure vanishes, then
-/// [`Evaluation::check`].
+/// [`Evaluation::check`]. It also measures the wall gradient error
+/// ([`Evaluation::grad_l2`]) with the spacing and support radius of `ctx`.
 pub fn evaluate_checked(
     problem: &Problem,
     particles: &Particles,
     assembled: &Assembled,
     x: &[f64],
+    ctx: &SchemeContext,
 ) -> Result<Evaluation, Error> {
     let mut ev = evaluate(problem, particles, assembled, x);
+    ev.grad_l2 = wall_gradient_error(
+        &problem.domain,
+        &*problem.solution,
+        &particles.positions,
+        &ev.fluid_num,
+        ctx.dr,
+        ctx.re,
+    );
     // A wall where the exact pressure vanishes (homogeneous Dirichlet data) has no relative
     // boundary error; the fluid errors still mean something, so only the boundary norms go.
     if ev.probe_exact.iter().all(|v| *v == 0.0) {
@@ -123,6 +141,7 @@ pub fn evaluate(
         shift,
         fluid,
         boundary,
+        grad_l2: None,
     }
 }
 
@@ -140,6 +159,7 @@ mod tests {
             probe_num: Vec::new(),
             probe_exact: Vec::new(),
             shift: 0.0,
+            grad_l2: None,
         }
     }
 

@@ -38,7 +38,17 @@ pub struct SolveReport {
     pub residual: f64,
     /// The Lagrange multiplier μ of the border, if bordered.
     pub multiplier: Option<f64>,
+    /// Estimate of the 1-norm condition number `‖M‖₁ ‖M⁻¹‖₁` of the matrix `M` solved (the
+    /// bordered one for a pure-Neumann problem): Hager's estimator with Higham's refinements,
+    /// a lower bound that is exact in most cases, from the LU of the solve.
+    pub cond_est: f64,
+    /// Whether the matrix is symmetric to round-off: `|m_ij − m_ji| <= 1e-12 · max|m|` for
+    /// every pair, an entry absent on one side counting as zero.
+    pub symmetric: bool,
 }
+
+/// Relative tolerance of [`LinearSystem::is_symmetric`], against the largest entry.
+const SYMMETRY_TOLERANCE: f64 = 1e-12;
 
 /// Above this relative residual the LU solution is not trusted.
 const RESIDUAL_LIMIT: f64 = 1e-6;
@@ -71,7 +81,7 @@ impl LinearSystem {
                 )));
             }
         }
-        let sol = if self.bordered {
+        let (sol, factors) = if self.bordered {
             self.solve_bordered()?
         } else {
             self.solve_plain()?
@@ -93,6 +103,7 @@ impl LinearSystem {
         } else {
             (n, None)
         };
+        let cond_est = self.norm1() * Inverse::new(self, factors).norm1_estimate();
         let mut sol = sol;
         sol.truncate(unknowns);
         Ok((
@@ -102,8 +113,42 @@ impl LinearSystem {
                 nnz,
                 residual,
                 multiplier,
+                cond_est,
+                symmetric: self.is_symmetric(),
             },
         ))
+    }
+
+    /// `‖M‖₁`, the largest column sum of absolute values.
+    pub fn norm1(&self) -> f64 {
+        let mut sums = vec![0.0f64; self.dim()];
+        for row in &self.rows {
+            for &(j, v) in row {
+                sums[j] += v.abs();
+            }
+        }
+        sums.into_iter().fold(0.0, f64::max)
+    }
+
+    /// Whether `|m_ij − m_ji| <= 1e-12 · max|m|` for every pair (an absent entry is zero), so
+    /// that the matrix is symmetric structurally and numerically up to round-off.
+    pub fn is_symmetric(&self) -> bool {
+        let max = self
+            .rows
+            .iter()
+            .flatten()
+            .fold(0.0f64, |m, t| m.max(t.1.abs()));
+        let tol = SYMMETRY_TOLERANCE * max;
+        let entry = |i: usize, j: usize| {
+            self.rows
+                .get(i)
+                .and_then(|row| row.binary_search_by_key(&j, |t| t.0).ok().map(|k| row[k].1))
+                .unwrap_or(0.0)
+        };
+        self.rows.iter().enumerate().all(|(i, row)| {
+            row.iter()
+                .all(|&(j, v)| j == i || (v - entry(j, i)).abs() <= tol)
+        })
     }
 
     /// `‖A x − f‖∞ / ‖f‖∞` (absolute when `f = 0`); NaN if `x` is not finite.
@@ -123,7 +168,7 @@ impl LinearSystem {
     /// The bordered solve by deflation at a few rows `r`: the first whose result satisfies the
     /// bordered equations wins. A row fails when `e_r` lies in the range of `A` (its left null
     /// vector vanishes there), which no single fixed choice can rule out.
-    fn solve_bordered(&self) -> Result<Vec<f64>, Error> {
+    fn solve_bordered(&self) -> Result<(Vec<f64>, Factors), Error> {
         let m = self.dim() - 1;
         let mut last = Err(Error::Solve("no deflation row was tried".into()));
         let mut tried = Vec::new();
@@ -133,9 +178,12 @@ impl LinearSystem {
             }
             tried.push(r);
             let x = self.solve_deflated(r);
-            match &x {
-                Ok(v) if self.relative_residual(v) <= RESIDUAL_LIMIT => return x,
-                _ => last = x,
+            match x {
+                Ok((v, lu, alpha)) if self.relative_residual(&v) <= RESIDUAL_LIMIT => {
+                    return Ok((v, Factors::Deflated { lu, r, alpha }));
+                }
+                Ok((v, lu, alpha)) => last = Ok((v, Factors::Deflated { lu, r, alpha })),
+                Err(e) => last = Err(e),
             }
         }
         last
@@ -161,12 +209,12 @@ impl LinearSystem {
             .map_err(|e| Error::Solve(format!("sparse LU failed (singular matrix?): {e:?}")))
     }
 
-    fn solve_plain(&self) -> Result<Vec<f64>, Error> {
+    fn solve_plain(&self) -> Result<(Vec<f64>, Factors), Error> {
         use faer::prelude::*;
         let n = self.dim();
         let lu = self.factor(n, None)?;
         let x = lu.solve(Mat::<f64>::from_fn(n, 1, |i, _| self.rhs[i]));
-        Ok((0..n).map(|i| x[(i, 0)]).collect())
+        Ok(((0..n).map(|i| x[(i, 0)]).collect(), Factors::Plain(lu)))
     }
 
     /// The bordered system without its dense border, whose fill would make the LU dense.
@@ -176,7 +224,7 @@ impl LinearSystem {
     /// `p = B⁻¹f + α p_r B⁻¹e_r − μ B⁻¹1`. The two scalars `p_r = e_rᵀp` and `μ` follow from
     /// that identity at row `r` and from `1ᵀp = 0`: a 2×2 system. One sparse LU and three
     /// solves give exactly the bordered solution (in exact arithmetic).
-    fn solve_deflated(&self, r: usize) -> Result<Vec<f64>, Error> {
+    fn solve_deflated(&self, r: usize) -> Result<(Vec<f64>, SparseLu, f64), Error> {
         use faer::prelude::*;
         let m = self.dim() - 1;
         let alpha = self.rows[r]
@@ -207,11 +255,148 @@ impl LinearSystem {
             .map(|i| z[(i, 0)] + alpha * pr * z[(i, 1)] - mu * z[(i, 2)])
             .collect();
         x.push(mu);
-        Ok(x)
+        Ok((x, lu, alpha))
     }
 }
 
 type SparseLu = faer::sparse::linalg::solvers::Lu<usize, f64>;
+
+/// The LU a solve used: of `A` itself, or of `B = A + α e_r e_rᵀ` for the bordered system.
+enum Factors {
+    Plain(SparseLu),
+    Deflated { lu: SparseLu, r: usize, alpha: f64 },
+}
+
+/// Solves with the whole matrix `M` (bordered included) or its transpose, from [`Factors`].
+struct Inverse {
+    factors: Factors,
+    /// Size of `M`.
+    n: usize,
+    /// For the deflated LU: `B⁻¹e_r`, `B⁻¹1`, then `B⁻ᵀe_r`, `B⁻ᵀ1`.
+    columns: [Vec<f64>; 4],
+}
+
+impl Inverse {
+    fn new(system: &LinearSystem, factors: Factors) -> Self {
+        let n = system.dim();
+        let mut columns: [Vec<f64>; 4] = Default::default();
+        if let Factors::Deflated { lu, r, .. } = &factors {
+            let m = n - 1;
+            let unit: Vec<f64> = (0..m).map(|i| f64::from(u8::from(i == *r))).collect();
+            let ones = vec![1.0; m];
+            columns = [
+                lu_solve(lu, &unit, false),
+                lu_solve(lu, &ones, false),
+                lu_solve(lu, &unit, true),
+                lu_solve(lu, &ones, true),
+            ];
+        }
+        Self {
+            factors,
+            n,
+            columns,
+        }
+    }
+
+    /// `M⁻¹b`, or `M⁻ᵀb` if `transpose`.
+    ///
+    /// With `M = [A 1; 1ᵀ 0]` and `B = A + α e_r e_rᵀ` (and `Mᵀ = [Aᵀ 1; 1ᵀ 0]`, `Bᵀ` alike),
+    /// `M [p; μ] = [f; g]` gives `p = B⁻¹f + α p_r B⁻¹e_r − μ B⁻¹1`, and `p_r`, `μ` follow from
+    /// row `r` of that identity and from `1ᵀp = g`.
+    fn apply(&self, b: &[f64], transpose: bool) -> Vec<f64> {
+        match &self.factors {
+            Factors::Plain(lu) => lu_solve(lu, b, transpose),
+            Factors::Deflated { lu, r, alpha } => {
+                let (m, r, alpha) = (self.n - 1, *r, *alpha);
+                let zf = lu_solve(lu, &b[..m], transpose);
+                let k = if transpose { 2 } else { 0 };
+                let (zr, z1) = (&self.columns[k], &self.columns[k + 1]);
+                let sum = |z: &[f64]| z.iter().sum::<f64>();
+                let (a11, a12, b1) = (1.0 - alpha * zr[r], z1[r], zf[r]);
+                let (a21, a22, b2) = (alpha * sum(zr), -sum(z1), b[m] - sum(&zf));
+                let det = a11 * a22 - a12 * a21;
+                let pr = (b1 * a22 - a12 * b2) / det;
+                let mu = (a11 * b2 - a21 * b1) / det;
+                let mut x: Vec<f64> = (0..m)
+                    .map(|i| zf[i] + alpha * pr * zr[i] - mu * z1[i])
+                    .collect();
+                x.push(mu);
+                x
+            }
+        }
+    }
+
+    /// Estimate of `‖M⁻¹‖₁`: Hager's iteration (Hager 1984; Higham 1988, as in LAPACK's
+    /// `xLACN2`) from two starts, the uniform vector `1/n` and the alternating vector
+    /// `x_i = (−1)ⁱ (1 + i/(n − 1))` scaled to `‖x‖₁ = 1`, and Higham's extra estimate
+    /// `2‖M⁻¹x‖₁ / 3n` of the alternating vector; the largest of the three. Each is a lower
+    /// bound of the norm. The second start matters for the bordered matrix, where `M⁻¹` maps
+    /// the uniform start to a nearly constant pressure and the uniform start alone stalls.
+    fn norm1_estimate(&self) -> f64 {
+        let n = self.n;
+        let alt: Vec<f64> = (0..n)
+            .map(|i| {
+                let sign = if i % 2 == 0 { 1.0 } else { -1.0 };
+                sign * (1.0 + i as f64 / (n.max(2) - 1) as f64)
+            })
+            .collect();
+        let alt_norm = norm1(&alt);
+        let extra = 2.0 * norm1(&self.apply(&alt, false)) / (3.0 * n as f64);
+        let uniform = self.hager(vec![1.0 / n as f64; n]);
+        let alternating = self.hager(alt.iter().map(|v| v / alt_norm).collect());
+        uniform.max(alternating).max(extra)
+    }
+
+    /// Hager's iteration from `x` (`‖x‖₁ = 1`): at most five steps `y = M⁻¹x`,
+    /// `z = M⁻ᵀ sign(y)`, moving `x` to the unit vector of the largest `|z_j|`, until the
+    /// estimate `‖y‖₁` stops growing or `‖z‖∞ <= zᵀx` (a local maximum).
+    fn hager(&self, mut x: Vec<f64>) -> f64 {
+        let n = self.n;
+        let mut est = 0.0f64;
+        let mut last = None;
+        for step in 0..5 {
+            let y = self.apply(&x, false);
+            let new = norm1(&y);
+            if step > 0 && new <= est {
+                break;
+            }
+            est = new;
+            let sign: Vec<f64> = y
+                .iter()
+                .map(|v| if *v < 0.0 { -1.0 } else { 1.0 })
+                .collect();
+            let z = self.apply(&sign, true);
+            let (j, zmax) = z.iter().enumerate().fold((0, -1.0), |(bj, bv), (i, v)| {
+                if v.abs() > bv { (i, v.abs()) } else { (bj, bv) }
+            });
+            let ztx: f64 = z.iter().zip(&x).map(|(a, b)| a * b).sum();
+            if zmax <= ztx || last == Some(j) {
+                break;
+            }
+            x = vec![0.0; n];
+            x[j] = 1.0;
+            last = Some(j);
+        }
+        est
+    }
+}
+
+/// `‖v‖₁`.
+fn norm1(v: &[f64]) -> f64 {
+    v.iter().map(|x| x.abs()).sum()
+}
+
+/// `L U x = b` (or the transpose) with one sparse LU.
+fn lu_solve(lu: &SparseLu, b: &[f64], transpose: bool) -> Vec<f64> {
+    use faer::prelude::*;
+    let rhs = Mat::<f64>::from_fn(b.len(), 1, |i, _| b[i]);
+    let x = if transpose {
+        lu.solve_transpose(rhs)
+    } else {
+        lu.solve(rhs)
+    };
+    (0..b.len()).map(|i| x[(i, 0)]).collect()
+}
 
 #[cfg(test)]
 mod tests {
@@ -288,6 +473,128 @@ mod tests {
         assert!((mu - mean).abs() < 1e-12, "{mu} vs {mean}");
         assert!(p.iter().sum::<f64>().abs() < 1e-9);
         assert!(rep.residual < 1e-10, "{}", rep.residual);
+    }
+
+    /// `‖M‖₁ ‖M⁻¹‖₁` of a dense matrix, its inverse by Gauss–Jordan with partial pivoting.
+    fn exact_cond1(s: &LinearSystem) -> f64 {
+        let n = s.dim();
+        let mut a = vec![vec![0.0; 2 * n]; n];
+        for (i, row) in s.rows.iter().enumerate() {
+            for &(j, v) in row {
+                a[i][j] = v;
+            }
+            a[i][n + i] = 1.0;
+        }
+        for c in 0..n {
+            let p = (c..n)
+                .max_by(|&x, &y| a[x][c].abs().total_cmp(&a[y][c].abs()))
+                .unwrap();
+            a.swap(c, p);
+            let d = a[c][c];
+            a[c].iter_mut().for_each(|v| *v /= d);
+            for i in (0..n).filter(|&i| i != c) {
+                let f = a[i][c];
+                for k in 0..2 * n {
+                    a[i][k] -= f * a[c][k];
+                }
+            }
+        }
+        let inv_norm = (0..n)
+            .map(|j| (0..n).map(|i| a[i][n + j].abs()).sum::<f64>())
+            .fold(0.0, f64::max);
+        s.norm1() * inv_norm
+    }
+
+    /// A non-symmetric tridiagonal M-matrix (upwinded convection–diffusion): its inverse is
+    /// entrywise positive, so the estimator's first step lands on the largest column of
+    /// `M⁻¹` and the estimate is exact.
+    #[test]
+    fn condition_estimate_is_exact_for_a_positive_inverse() {
+        let n = 7;
+        let rows = (0..n)
+            .map(|i| {
+                let mut r = Vec::new();
+                if i > 0 {
+                    r.push((i - 1, -1.5));
+                }
+                r.push((i, 2.6));
+                if i + 1 < n {
+                    r.push((i + 1, -0.9));
+                }
+                r
+            })
+            .collect();
+        let s = LinearSystem {
+            rows,
+            rhs: vec![1.0; n],
+            bordered: false,
+        };
+        let (_, rep) = s.solve().unwrap();
+        let exact = exact_cond1(&s);
+        assert!(
+            (rep.cond_est - exact).abs() <= 1e-12 * exact,
+            "{} vs {exact}",
+            rep.cond_est
+        );
+        assert!(!rep.symmetric);
+        assert!(laplace_1d(5).is_symmetric());
+    }
+
+    /// The solves of the estimator invert the bordered matrix and its transpose.
+    #[test]
+    fn deflated_inverse_solves_the_bordered_system_and_its_transpose() {
+        let mut s = neumann_1d(9, |i| i as f64 - 1.5);
+        // Make A non-symmetric while keeping A·1 = 0.
+        s.rows[2][0].1 -= 0.5;
+        s.rows[2][1].1 += 0.5;
+        let (_, factors) = s.solve_bordered().unwrap();
+        let inv = Inverse::new(&s, factors);
+        let b: Vec<f64> = (0..s.dim()).map(|i| (i as f64 * 0.7).cos()).collect();
+        for transpose in [false, true] {
+            let x = inv.apply(&b, transpose);
+            let n = s.dim();
+            let mut mx = vec![0.0; n];
+            for (i, row) in s.rows.iter().enumerate() {
+                for &(j, v) in row {
+                    if transpose {
+                        mx[j] += v * x[i];
+                    } else {
+                        mx[i] += v * x[j];
+                    }
+                }
+            }
+            for i in 0..n {
+                assert!(
+                    (mx[i] - b[i]).abs() < 1e-12,
+                    "{transpose} {i}: {} vs {}",
+                    mx[i],
+                    b[i]
+                );
+            }
+        }
+    }
+
+    /// The bordered pure-Neumann matrix, estimated through the deflated LU: a lower bound of
+    /// the exact value, and equal to it (the alternating start reaches the largest column of
+    /// `M⁻¹`, the one of an end node).
+    #[test]
+    fn condition_estimate_of_the_bordered_matrix() {
+        for n in [4, 9, 16] {
+            let s = neumann_1d(n, |i| i as f64 - 1.5);
+            let (_, rep) = s.solve().unwrap();
+            let exact = exact_cond1(&s);
+            assert!(
+                rep.cond_est <= exact * (1.0 + 1e-12),
+                "{} > {exact}",
+                rep.cond_est
+            );
+            assert!(
+                (rep.cond_est - exact).abs() <= 1e-12 * exact,
+                "{} vs {exact}",
+                rep.cond_est
+            );
+            assert!(rep.symmetric);
+        }
     }
 
     #[test]

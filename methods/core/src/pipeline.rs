@@ -142,7 +142,7 @@ pub fn run(
     };
     timings.solve = start.elapsed();
 
-    let evaluation = match evaluate_checked(problem, &particles, &assembled, &solution) {
+    let evaluation = match evaluate_checked(problem, &particles, &assembled, &solution, &ctx) {
         Ok(e) => e,
         Err(error) => return Err(Failure { error, diagnostics }),
     };
