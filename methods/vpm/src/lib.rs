@@ -8,14 +8,15 @@
 //! - *Dummy particles* fill the lattice outside the wall to a depth `r_e`. They carry no
 //!   unknown: each copies the pressure of its nearest wall particle `w` (the average of the
 //!   equally near ones), plus `q_w δ` where `δ = (x_d − x_w)·n_w` is its normal offset, so
-//!   that non-zero Neumann data enter.
+//!   that non-zero Neumann data enter. With `dummy_rule = "fluid"` a dummy copies its
+//!   nearest fluid particle instead, as the paper's introduction describes VPM.
 //!
 //! The dummies make the support of near-wall particles complete, but the wall condition
 //! enters only through the copy rule, which is first-order accurate in `dr`: this is the
 //! limitation the paper measures (MPS-VPM orders ≈ 1 in Table 1).
 #![deny(missing_docs)]
 
-pub use params::VpmParams;
+pub use params::{DummyRule, VpmParams};
 pub use treatment::Vpm;
 
 mod params;

@@ -14,6 +14,19 @@ pub struct VpmParams {
     /// Depth of the dummy region outside the wall, in units of `r_e`. Default 1: every
     /// fluid or wall particle's support is full.
     pub dummy_depth: f64,
+    /// Whose pressure a dummy particle copies. Default [`DummyRule::Wall`].
+    pub dummy_rule: DummyRule,
+}
+
+/// Whose pressure a dummy particle copies (plus the Neumann correction `q δ`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum DummyRule {
+    /// The nearest wall particle (Koshizuka and Oka; our default).
+    #[default]
+    Wall,
+    /// The nearest fluid particle (Sun et al. 2023, Introduction).
+    Fluid,
 }
 
 impl Default for VpmParams {
@@ -21,6 +34,7 @@ impl Default for VpmParams {
         Self {
             wall_depth: 0.5,
             dummy_depth: 1.0,
+            dummy_rule: DummyRule::Wall,
         }
     }
 }

@@ -7,7 +7,7 @@ use bcbench_core::{
     Error, ExtraNode, Ghost, NodeRef, Plugin, PluginInfo, Row, Setup, Vec2,
 };
 
-use crate::VpmParams;
+use crate::{DummyRule, VpmParams};
 
 /// The virtual particle method. See the crate documentation.
 #[derive(Debug, Clone, Default)]
@@ -114,38 +114,32 @@ impl BoundaryTreatment for Vpm {
         probes.sort_by(|a, b| a.arc_length.total_cmp(&b.arc_length));
         disc.probes = probes;
 
-        // Dummy particles: the nearest wall particle's pressure plus q δ. Equidistant wall
-        // particles (a dummy beyond a 45° wall has two) are averaged: breaking the tie to one
-        // side would copy a tangentially shifted value and bias the wall flux by O(1).
-        let wall_pos: Vec<Vec2> = walls.iter().map(|w| w.position).collect();
-        let cells = CellList::new(&wall_pos, dr);
-        let mut near = Vec::new();
-        let mut tied = Vec::new();
-        for d in &dummies {
-            nearest(
-                &cells,
-                d.position,
-                depth + 2.0 * dr,
-                1e-9 * dr,
-                &mut near,
-                &mut tied,
-            );
-            if tied.is_empty() {
-                continue;
+        // Dummy particles: the nearest wall (or fluid) particle's pressure plus q δ.
+        // Equidistant sources (a dummy beyond a 45° wall has two wall particles) are
+        // averaged: breaking the tie to one side would copy a tangentially shifted value and
+        // bias the wall flux by O(1).
+        disc.ghosts = match self.params.dummy_rule {
+            DummyRule::Wall => {
+                let wall_pos: Vec<Vec2> = walls.iter().map(|w| w.position).collect();
+                dummy_ghosts(&dummies, &wall_pos, depth + 2.0 * dr, dr, |d, k| {
+                    let delta = (d.position - walls[k].position).dot(&wall_normal[k]);
+                    (NodeRef::Extra(k), wall_flux[k], delta)
+                })
             }
-            let share = 1.0 / tied.len() as f64;
-            let mut value = Affine::default();
-            for &k in &tied {
-                let delta = (d.position - walls[k].position).dot(&wall_normal[k]);
-                value.terms.push((NodeRef::Extra(k), share));
-                value.constant += share * wall_flux[k] * delta;
+            DummyRule::Fluid => {
+                // The normal and the datum at the dummy's own foot on Γ; q = 0 on Dirichlet.
+                let positions = &particles.positions;
+                dummy_ghosts(&dummies, positions, depth + 3.0 * dr, dr, |d, k| {
+                    let foot = domain.nearest(d.position);
+                    let q = match problem.condition(foot.piece) {
+                        ConditionKind::Neumann => problem.flux(foot.point, foot.normal),
+                        ConditionKind::Dirichlet => 0.0,
+                    };
+                    let delta = (d.position - positions[k]).dot(&foot.normal);
+                    (NodeRef::Fluid(k), q, delta)
+                })
             }
-            disc.ghosts.push(Ghost {
-                position: d.position,
-                class: "dummy",
-                value,
-            });
-        }
+        };
         let on_boundary = walls
             .iter()
             .filter(|w| w.signed_distance.abs() <= 1e-9 * dr)
@@ -157,6 +151,41 @@ impl BoundaryTreatment for Vpm {
         ];
         Ok(disc)
     }
+}
+
+/// One ghost per dummy that has a source within `radius`: the average over its nearest
+/// sources `k` (within 1e-9 dr of the nearest) of `p(node) + q δ`, where
+/// `(node, q, δ) = copy(dummy, k)`.
+fn dummy_ghosts(
+    dummies: &[Site],
+    sources: &[Vec2],
+    radius: f64,
+    dr: f64,
+    copy: impl Fn(&Site, usize) -> (NodeRef, f64, f64),
+) -> Vec<Ghost> {
+    let cells = CellList::new(sources, dr);
+    let mut near = Vec::new();
+    let mut tied = Vec::new();
+    let mut ghosts = Vec::new();
+    for d in dummies {
+        nearest(&cells, d.position, radius, 1e-9 * dr, &mut near, &mut tied);
+        if tied.is_empty() {
+            continue;
+        }
+        let share = 1.0 / tied.len() as f64;
+        let mut value = Affine::default();
+        for &k in &tied {
+            let (node, q, delta) = copy(d, k);
+            value.terms.push((node, share));
+            value.constant += share * q * delta;
+        }
+        ghosts.push(Ghost {
+            position: d.position,
+            class: "dummy",
+            value,
+        });
+    }
+    ghosts
 }
 
 /// Writes into `out` the points of `cells` nearest to `x`, within `tol` of the smallest
