@@ -403,18 +403,24 @@ mod tests {
     use super::*;
 
     fn laplace_1d(n: usize) -> LinearSystem {
-        let mut rows = Vec::new();
-        for i in 0..n {
-            let mut r = Vec::new();
-            if i > 0 {
-                r.push((i - 1, -1.0));
-            }
-            r.push((i, 2.0));
-            if i + 1 < n {
-                r.push((i + 1, -1.0));
-            }
-            rows.push(r);
-        }
+        tridiagonal(n, [-1.0, 2.0, -1.0])
+    }
+
+    /// The `n × n` tridiagonal system with rows `(lower, diagonal, upper)` and `f = 1`.
+    fn tridiagonal(n: usize, [lower, diag, upper]: [f64; 3]) -> LinearSystem {
+        let rows = (0..n)
+            .map(|i| {
+                let mut r = Vec::new();
+                if i > 0 {
+                    r.push((i - 1, lower));
+                }
+                r.push((i, diag));
+                if i + 1 < n {
+                    r.push((i + 1, upper));
+                }
+                r
+            })
+            .collect();
         LinearSystem {
             rows,
             rhs: vec![1.0; n],
@@ -492,11 +498,10 @@ mod tests {
             a.swap(c, p);
             let d = a[c][c];
             a[c].iter_mut().for_each(|v| *v /= d);
-            for i in (0..n).filter(|&i| i != c) {
-                let f = a[i][c];
-                for k in 0..2 * n {
-                    a[i][k] -= f * a[c][k];
-                }
+            let pivot = a[c].clone();
+            for (_, row) in a.iter_mut().enumerate().filter(|(i, _)| *i != c) {
+                let f = row[c];
+                row.iter_mut().zip(&pivot).for_each(|(v, p)| *v -= f * p);
             }
         }
         let inv_norm = (0..n)
@@ -510,25 +515,7 @@ mod tests {
     /// `M⁻¹` and the estimate is exact.
     #[test]
     fn condition_estimate_is_exact_for_a_positive_inverse() {
-        let n = 7;
-        let rows = (0..n)
-            .map(|i| {
-                let mut r = Vec::new();
-                if i > 0 {
-                    r.push((i - 1, -1.5));
-                }
-                r.push((i, 2.6));
-                if i + 1 < n {
-                    r.push((i + 1, -0.9));
-                }
-                r
-            })
-            .collect();
-        let s = LinearSystem {
-            rows,
-            rhs: vec![1.0; n],
-            bordered: false,
-        };
+        let s = tridiagonal(7, [-1.5, 2.6, -0.9]);
         let (_, rep) = s.solve().unwrap();
         let exact = exact_cond1(&s);
         assert!(
