@@ -20,7 +20,7 @@ use bcbench_harness::{
     output_error, progress_bar, run_experiment, with_threads,
 };
 
-use crate::report::{EXPERIMENTS, ReportError, build_report};
+use crate::report::{EXPERIMENTS, REVIEWER_EXPERIMENTS, ReportError, build_report};
 
 /// Where `reproduce` reads and writes.
 #[derive(Debug, Clone, PartialEq, Eq)]
@@ -80,11 +80,21 @@ pub fn reproduce(
     let store = options
         .cache
         .then(|| Store::new(options.results.join("cache")));
+    // The paper's experiments must exist; the studies beyond the paper run where their
+    // manifest is present.
+    let path = |name: &str| options.experiments.join(format!("{name}.toml"));
     let manifests = EXPERIMENTS
         .iter()
-        .map(|name| Manifest::load(&options.experiments.join(format!("{name}.toml")), registry))
+        .map(|name| Manifest::load(&path(name), registry))
+        .chain(
+            REVIEWER_EXPERIMENTS
+                .iter()
+                .filter(|name| path(name).is_file())
+                .map(|name| Manifest::load(&path(name), registry)),
+        )
         .collect::<Result<Vec<_>, _>>()?;
     let start = Instant::now();
+    let mut beyond_s = 0.0;
     for manifest in &manifests {
         let name = &manifest.experiment.name;
         let dir = options.results.join(name);
@@ -103,6 +113,9 @@ pub fn reproduce(
             run_experiment(manifest, registry, &dir, store.as_ref(), Some(&tick))
         })??;
         bar.finish_and_clear();
+        if REVIEWER_EXPERIMENTS.contains(&name.as_str()) {
+            beyond_s += t.elapsed().as_secs_f64();
+        }
         for w in &stats.warnings {
             eprintln!("warning: {w}");
         }
@@ -119,7 +132,7 @@ pub fn reproduce(
     }
     writeln!(
         out,
-        "experiments: {:.2} s in all",
+        "experiments: {:.2} s in all, {beyond_s:.2} s of them for the studies beyond the paper",
         start.elapsed().as_secs_f64()
     )?;
     report(options, registry.code_version(), out)

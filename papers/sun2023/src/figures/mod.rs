@@ -35,6 +35,7 @@ mod boundary;
 mod colour;
 mod convergence;
 mod maps;
+pub(crate) mod reviewer;
 mod seeds;
 
 /// A figure that could not be drawn or written.

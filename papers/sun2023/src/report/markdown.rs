@@ -24,6 +24,8 @@ pub(crate) struct Inputs<'a> {
     pub paper_dir: &'a Path,
     /// The code version of the binary writing the report.
     pub code_version: &'a str,
+    /// The sections of the part "Beyond the paper" (Markdown, `###` headings).
+    pub beyond: &'a str,
 }
 
 fn relative(path: &Path, base: &Path) -> String {
@@ -383,6 +385,10 @@ pub(crate) fn render(inputs: &Inputs<'_>) -> String {
     out.push_str("## 4. The conclusions (Section 4)\n\n");
     findings_table(&mut out, &s4, &mut given);
 
+    if !inputs.beyond.is_empty() {
+        out.push_str("## Beyond the paper\n\n");
+        out.push_str(inputs.beyond);
+    }
     out.push_str(ERRATA);
     out.push_str("## 6. Files\n\n");
     out.push_str(

@@ -29,10 +29,12 @@ use bcbench_harness::{EXPERIMENT_KEY, OutDirError, verify_output_set};
 mod findings;
 mod markdown;
 mod orders;
+mod reviewer;
 mod seeds;
 mod shapes;
 
 pub use findings::{ERROR_TOLERANCE, ORDER_TOLERANCE};
+pub use reviewer::{REVIEWER_EXPERIMENTS, Reviewer};
 
 /// The experiments of the reproduction, in the paper's order: Section 3.1, 3.2, 3.3.
 pub const EXPERIMENTS: [&str; 3] = ["convergence", "irregular", "shapes"];
@@ -98,51 +100,11 @@ impl Studies {
     pub fn load(results: &Path) -> Result<Self, ReportError> {
         let mut out = Self::default();
         for name in EXPERIMENTS {
-            let dir = results.join(name);
-            let path = dir.join("runs.mcap");
-            let set = verify_output_set(&dir).map_err(ReportError::Set)?;
-            let bytes = match std::fs::read(&path) {
-                Ok(b) => b,
-                Err(e) if e.kind() == std::io::ErrorKind::NotFound && set.is_none() => continue,
-                Err(source) => {
-                    return Err(ReportError::Log {
-                        path: path.clone(),
-                        source: LogError::Io {
-                            path: path.clone(),
-                            source,
-                        },
-                    });
-                }
+            let Some((runs, hash)) = load_log(results, name)? else {
+                continue;
             };
-            let log = |source| ReportError::Log {
-                path: path.clone(),
-                source,
-            };
-            let runs = decode_log(&bytes).map_err(log)?;
-            let meta = decode_metadata(&bytes).map_err(log)?;
-            let wrong = |what: &str, found: &str| ReportError::Mismatch {
-                path: path.clone(),
-                message: format!(
-                    "{what} is `{found}`, but this is the log of the paper experiment `{name}`; \
-                     the report grades only the runs of experiments/{name}.toml, so run that \
-                     manifest (`bcbench reproduce`) instead of placing another log here"
-                ),
-            };
-            if let Some(set) = &set
-                && set.experiment != name
-            {
-                return Err(wrong("the experiment in outputs.json", &set.experiment));
-            }
-            if let Some(e) = meta.get(EXPERIMENT_KEY)
-                && e != name
-            {
-                return Err(wrong("the experiment in its metadata", e));
-            }
-            if let Some(r) = runs.iter().find(|r| r.0.experiment != name) {
-                return Err(wrong("the experiment of a run", &r.0.experiment));
-            }
-            if let Some(hash) = meta.get("source_hash") {
-                out.source_hashes.insert(name.to_string(), hash.clone());
+            if let Some(hash) = hash {
+                out.source_hashes.insert(name.to_string(), hash);
             }
             match name {
                 "convergence" => out.convergence = runs,
@@ -152,6 +114,59 @@ impl Studies {
         }
         Ok(out)
     }
+}
+
+/// The runs of one experiment's log and the code version it names.
+pub(crate) type ExperimentLog = (Vec<LoggedRun>, Option<String>);
+
+/// Reads `results/<name>/runs.mcap`, if it exists, with its code version. The output set is
+/// checked first (its `outputs.json`, see [`verify_output_set`]), and the log must be that
+/// experiment's: the set, the log's metadata and every record name it.
+pub(crate) fn load_log(results: &Path, name: &str) -> Result<Option<ExperimentLog>, ReportError> {
+    let dir = results.join(name);
+    let path = dir.join("runs.mcap");
+    let set = verify_output_set(&dir).map_err(ReportError::Set)?;
+    let bytes = match std::fs::read(&path) {
+        Ok(b) => b,
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound && set.is_none() => return Ok(None),
+        Err(source) => {
+            return Err(ReportError::Log {
+                path: path.clone(),
+                source: LogError::Io {
+                    path: path.clone(),
+                    source,
+                },
+            });
+        }
+    };
+    let log = |source| ReportError::Log {
+        path: path.clone(),
+        source,
+    };
+    let runs = decode_log(&bytes).map_err(log)?;
+    let meta = decode_metadata(&bytes).map_err(log)?;
+    let wrong = |what: &str, found: &str| ReportError::Mismatch {
+        path: path.clone(),
+        message: format!(
+            "{what} is `{found}`, but this is the log of the report's experiment `{name}`; \
+             the report grades only the runs of experiments/{name}.toml, so run that \
+             manifest (`bcbench reproduce`) instead of placing another log here"
+        ),
+    };
+    if let Some(set) = &set
+        && set.experiment != name
+    {
+        return Err(wrong("the experiment in outputs.json", &set.experiment));
+    }
+    if let Some(e) = meta.get(EXPERIMENT_KEY)
+        && e != name
+    {
+        return Err(wrong("the experiment in its metadata", e));
+    }
+    if let Some(r) = runs.iter().find(|r| r.0.experiment != name) {
+        return Err(wrong("the experiment of a run", &r.0.experiment));
+    }
+    Ok(Some((runs, meta.get("source_hash").cloned())))
 }
 
 /// What [`build_report`] wrote.
@@ -247,13 +262,21 @@ pub fn build_report(
     for t in &tables {
         table_files.push(t.write(&table_dir)?);
     }
-    let figures = draw_figures(
+    let mut figures = draw_figures(
         &studies.convergence,
         &studies.irregular,
         &studies.shapes,
         &reference,
         &paper.join("figures"),
     )?;
+    let reviewer = Reviewer::load(results)?;
+    figures.extend(reviewer::figures(
+        &reviewer,
+        &studies,
+        &reference,
+        &paper.join("figures"),
+    )?);
+    let beyond = reviewer::section(&reviewer, &studies, &reference, &figures);
     let text = markdown::render(&markdown::Inputs {
         studies: &studies,
         reference: &reference,
@@ -261,6 +284,7 @@ pub fn build_report(
         figures: &figures,
         paper_dir: paper,
         code_version,
+        beyond: &beyond,
     });
     let report = paper.join("REPRODUCTION.md");
     crate::write_atomic(&report, text.as_bytes()).map_err(|source| ReportError::Io {
