@@ -163,7 +163,7 @@ pub fn run_with(
     timings.substitution = steps.solve;
 
     let start = Instant::now();
-    let evaluation = match evaluate_checked(problem, &particles, &assembled, &solution) {
+    let evaluation = match evaluate_checked(problem, &particles, &assembled, &solution, &ctx) {
         Ok(e) => e,
         Err(error) => return Err(Failure { error, diagnostics }),
     };

@@ -21,7 +21,7 @@ use bcbench_harness::{
     output_error, progress_bar, run_experiment, with_threads,
 };
 
-use crate::report::{EXPERIMENTS, ReportError, STUDIES, build_report};
+use crate::report::{EXPERIMENTS, REVIEWER_EXPERIMENTS, ReportError, STUDIES, build_report};
 
 /// Where `reproduce` reads and writes.
 #[derive(Debug, Clone, PartialEq, Eq)]
@@ -81,14 +81,23 @@ pub fn reproduce(
     let store = options
         .cache
         .then(|| Store::new(options.results.join("cache")));
+    // The paper's experiments and ours must exist; the added studies run where their manifest
+    // is present.
     let path = |name: &str| options.experiments.join(format!("{name}.toml"));
     let manifests = EXPERIMENTS
         .iter()
         .copied()
-        .chain(STUDIES.iter().copied().filter(|name| path(name).is_file()))
+        .chain(
+            STUDIES
+                .iter()
+                .chain(REVIEWER_EXPERIMENTS.iter())
+                .copied()
+                .filter(|name| path(name).is_file()),
+        )
         .map(|name| Manifest::load(&path(name), registry))
         .collect::<Result<Vec<_>, _>>()?;
     let start = Instant::now();
+    let mut beyond_s = 0.0;
     for manifest in &manifests {
         let name = &manifest.experiment.name;
         let dir = options.results.join(name);
@@ -107,6 +116,9 @@ pub fn reproduce(
             run_experiment(manifest, registry, &dir, store.as_ref(), Some(&tick))
         })??;
         bar.finish_and_clear();
+        if REVIEWER_EXPERIMENTS.contains(&name.as_str()) {
+            beyond_s += t.elapsed().as_secs_f64();
+        }
         for w in &stats.warnings {
             eprintln!("warning: {w}");
         }
@@ -123,7 +135,7 @@ pub fn reproduce(
     }
     writeln!(
         out,
-        "experiments: {:.2} s in all",
+        "experiments: {:.2} s in all, {beyond_s:.2} s of them for the studies beyond the paper",
         start.elapsed().as_secs_f64()
     )?;
     report(options, registry.code_version(), out)

@@ -40,6 +40,7 @@ mod colour;
 mod convergence;
 mod cost;
 mod maps;
+pub(crate) mod reviewer;
 mod seeds;
 
 /// A figure that could not be drawn or written.

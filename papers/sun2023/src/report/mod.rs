@@ -32,12 +32,14 @@ mod beyond;
 mod findings;
 mod markdown;
 mod orders;
+mod reviewer;
 mod seeds;
 mod shapes;
 mod treatments;
 
 pub use findings::{ERROR_TOLERANCE, ORDER_TOLERANCE};
 pub use treatments::STUDIES;
+pub use reviewer::{REVIEWER_EXPERIMENTS, Reviewer};
 
 /// The experiments of the paper, in its order: Section 3.1, 3.2, 3.3.
 const PAPER_EXPERIMENTS: [&str; 3] = ["convergence", "irregular", "shapes"];
@@ -311,6 +313,14 @@ pub fn build_report(
     });
     figures.extend(cost);
     let treatments = treatments::section(&treatment_tables, link, &regular, &noisy);
+    let reviewer = Reviewer::load(results)?;
+    figures.extend(reviewer::figures(
+        &reviewer,
+        &studies,
+        &reference,
+        &paper.join("figures"),
+    )?);
+    let reviewer_text = reviewer::section(&reviewer, &studies, &reference, &figures);
     let text = markdown::render(&markdown::Inputs {
         studies: &studies,
         reference: &reference,
@@ -323,9 +333,10 @@ pub fn build_report(
     // The part of our own studies comes last, so the paper's sections stay as they were.
     let beyond = beyond::build(results, paper)?;
     let mut text = text;
-    if !beyond.text.is_empty() {
+    if !beyond.text.is_empty() || !reviewer_text.is_empty() {
         text.push_str(BEYOND_HEADING);
         text.push_str(&beyond.text);
+        text.push_str(&reviewer_text);
     }
     table_files.extend(beyond.tables);
     let mut figures = figures;
