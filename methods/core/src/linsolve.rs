@@ -672,11 +672,8 @@ mod tests {
         let s = tridiagonal(7, [-1.5, 2.6, -0.9]);
         let (_, rep) = s.solve().unwrap();
         let exact = exact_cond1(&s);
-        assert!(
-            (rep.cond_est - exact).abs() <= 1e-12 * exact,
-            "{} vs {exact}",
-            rep.cond_est
-        );
+        let est = rep.cond_est.expect("an LU solve estimates the condition number");
+        assert!((est - exact).abs() <= 1e-12 * exact, "{est} vs {exact}");
         assert!(!rep.symmetric);
         assert!(laplace_1d(5).is_symmetric());
     }
@@ -688,7 +685,7 @@ mod tests {
         // Make A non-symmetric while keeping A·1 = 0.
         s.rows[2][0].1 -= 0.5;
         s.rows[2][1].1 += 0.5;
-        let (_, factors) = s.solve_bordered().unwrap();
+        let (_, factors) = s.solve_bordered(&mut SolveTimings::default()).unwrap();
         let inv = Inverse::new(&s, factors);
         let b: Vec<f64> = (0..s.dim()).map(|i| (i as f64 * 0.7).cos()).collect();
         for transpose in [false, true] {
@@ -724,16 +721,9 @@ mod tests {
             let s = neumann_1d(n, |i| i as f64 - 1.5);
             let (_, rep) = s.solve().unwrap();
             let exact = exact_cond1(&s);
-            assert!(
-                rep.cond_est <= exact * (1.0 + 1e-12),
-                "{} > {exact}",
-                rep.cond_est
-            );
-            assert!(
-                (rep.cond_est - exact).abs() <= 1e-12 * exact,
-                "{} vs {exact}",
-                rep.cond_est
-            );
+            let est = rep.cond_est.expect("an LU solve estimates the condition number");
+            assert!(est <= exact * (1.0 + 1e-12), "{est} > {exact}");
+            assert!((est - exact).abs() <= 1e-12 * exact, "{est} vs {exact}");
             assert!(rep.symmetric);
         }
     }
@@ -810,6 +800,8 @@ mod tests {
                 let (x, rep, _) = s.solve_with(&iterative(method, pre)).unwrap();
                 assert!(rep.solve_residual <= 1e-11, "{method:?}/{pre:?}: {rep:?}");
                 assert!(rep.iterations.is_some());
+                // An iterative solve factors nothing, so it estimates no condition number.
+                assert_eq!(rep.cond_est, None);
                 // Forward error ≤ condition number × residual; this operator is well
                 // conditioned (diagonally dominant), so 1e-9 of the scale is ample.
                 for (a, b) in x.iter().zip(&lu) {

@@ -101,11 +101,14 @@ pub(crate) fn build(results: &Path, paper: &Path) -> Result<Beyond, ReportError>
     let tables_dir = paper.join("tables");
     let figures_dir = paper.join("figures");
     let mut text = String::from(
-        "Three studies the paper does not make, each answering a question its own numbers \
+        "Studies the paper does not make. The first three answer questions its own numbers \
          cannot: how much of an error the wall treatment adds to the interior scheme's, what \
          order the wall treatment itself has, and how much its error depends on where the \
-         lattice sits. Manifests: `experiments/exact-floor.toml`, `boundary-order.toml`, \
-         `placement.toml`.\n\n",
+         lattice sits (manifests `experiments/exact-floor.toml`, `boundary-order.toml`, \
+         `placement.toml`). The rest (8.4 to 8.9) are the questions a reviewer of a wall \
+         treatment asks: convergence under perturbation, sensitivity to LRBP's free \
+         parameters, the pressure gradient at the wall, the matrices, VPM's dummy rule, a \
+         pentagon with mixed data and the pure-Neumann convention.\n\n",
     );
     if let Some(floor) = &floor {
         let conv = load(results, "convergence")?.unwrap_or_default();

@@ -336,6 +336,9 @@ pub fn build_report(
     if !beyond.text.is_empty() || !reviewer_text.is_empty() {
         text.push_str(BEYOND_HEADING);
         text.push_str(&beyond.text);
+        if !text.ends_with("\n\n") {
+            text.push('\n');
+        }
         text.push_str(&reviewer_text);
     }
     table_files.extend(beyond.tables);
