@@ -672,7 +672,9 @@ mod tests {
         let s = tridiagonal(7, [-1.5, 2.6, -0.9]);
         let (_, rep) = s.solve().unwrap();
         let exact = exact_cond1(&s);
-        let est = rep.cond_est.expect("an LU solve estimates the condition number");
+        let est = rep
+            .cond_est
+            .expect("an LU solve estimates the condition number");
         assert!((est - exact).abs() <= 1e-12 * exact, "{est} vs {exact}");
         assert!(!rep.symmetric);
         assert!(laplace_1d(5).is_symmetric());
@@ -721,7 +723,9 @@ mod tests {
             let s = neumann_1d(n, |i| i as f64 - 1.5);
             let (_, rep) = s.solve().unwrap();
             let exact = exact_cond1(&s);
-            let est = rep.cond_est.expect("an LU solve estimates the condition number");
+            let est = rep
+                .cond_est
+                .expect("an LU solve estimates the condition number");
             assert!(est <= exact * (1.0 + 1e-12), "{est} > {exact}");
             assert!((est - exact).abs() <= 1e-12 * exact, "{est} vs {exact}");
             assert!(rep.symmetric);

@@ -16,7 +16,6 @@
 
 #![deny(missing_docs)]
 
-
 pub mod fit;
 #[cfg(feature = "testing")]
 pub mod testing;
