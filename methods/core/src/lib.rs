@@ -54,6 +54,7 @@ mod gradient;
 mod krylov;
 mod linsolve;
 mod metrics;
+pub mod neighbourhood;
 mod neighbours;
 mod particles;
 pub mod pipeline;
@@ -62,6 +63,7 @@ mod problem;
 mod rng;
 mod scheme;
 mod solution;
+pub mod taylor;
 #[cfg(any(test, feature = "testing"))]
 pub mod testing;
 mod treatment;

@@ -18,7 +18,9 @@
 //! - [`assert_order!`](crate::assert_order): a two-sided band on the global order of
 //!   convergence ([`crate::global_order`]);
 //! - [`WallStudy`]: a wall treatment against several interior schemes on the paper's grids,
-//!   with order bands per shape, and [`check_params`] for a plugin's parameter checks.
+//!   with order bands per shape, and [`check_params`] for a plugin's parameter checks;
+//! - neighbourhoods for stencil tests ([`lattice_where`], [`perturbed_offsets`], [`in_disc`]) and
+//!   [`check_quadratic_exactness`] and [`check_taylor_refusals`] for least-squares Laplacians.
 
 use std::f64::consts::{FRAC_PI_2, PI, TAU};
 use std::ops::RangeInclusive;
@@ -27,7 +29,8 @@ use std::sync::Arc;
 use crate::{
     BoundaryPlugin, ConditionKind, Discretisation, Domain, Error, ErrorNorms, ExactSolution,
     Expression, InteriorPlugin, InteriorScheme, LatticeSpec, Layout, Particles, Plugin, Problem,
-    SchemeContext, Setup, SplitMix64, TaylorGreen, Vec2, global_order, pipeline, shapes,
+    SchemeContext, Setup, SplitMix64, StencilError, TaylorGreen, Vec2, global_order, pipeline,
+    shapes,
 };
 
 /// The paper's support radius in units of `dr` (Sun et al. 2023, Section 3): `r_e = 2.1 dr`.
@@ -777,6 +780,131 @@ macro_rules! assert_order {
     ($dr:expr, $err:expr, $band:expr, $($what:tt)+) => {
         $crate::testing::check_order(&$dr, &$err, $band, &format!($($what)+))
     };
+}
+
+/// A point uniformly distributed in the disc of radius `r` about the origin (two draws of
+/// `rng`: the radius, then the angle).
+pub fn in_disc(rng: &mut SplitMix64, r: f64) -> Vec2 {
+    let rho = r * rng.next_f64().sqrt();
+    let theta = TAU * rng.next_f64();
+    Vec2::new(rho * theta.cos(), rho * theta.sin())
+}
+
+/// The perfect-lattice offsets within `ratio dr` kept by `keep`, in the order of
+/// [`SchemeContext::lattice_offsets`], each moved by [`in_disc`] of radius `noise dr` drawn
+/// from a [`SplitMix64`] seeded with `seed`.
+pub fn perturbed_offsets(
+    seed: u64,
+    dr: f64,
+    ratio: f64,
+    noise: f64,
+    keep: impl Fn(Vec2) -> bool,
+) -> Vec<Vec2> {
+    let mut rng = SplitMix64::new(seed);
+    lattice_where(&SchemeContext { dr, re: ratio * dr }, keep)
+        .into_iter()
+        .map(|o| o + in_disc(&mut rng, noise * dr))
+        .collect()
+}
+
+/// The offsets of [`SchemeContext::lattice_offsets`] kept by `keep`, in order: a half-lattice
+/// beside a wall with `|o| o.y >= 0.0`.
+pub fn lattice_where(ctx: &SchemeContext, keep: impl Fn(Vec2) -> bool) -> Vec<Vec2> {
+    ctx.lattice_offsets()
+        .into_iter()
+        .filter(|o| keep(*o))
+        .collect()
+}
+
+/// Checks that the Laplacian weights that `fit(nb, weights)` writes for the neighbours
+/// `nb = centre + offsets` (returning the reciprocal condition number `rcond` of its fit)
+/// reproduce `∇²q` of the quadratic `q` to round-off: `|Σ c_j (q_j − q_0) − ∇²q| <= 16 ε (1 + 1/rcond)
+/// S`, with `rcond` the reciprocal condition number of the fit and `S` the size of what is
+/// summed (the terms `|c_j| |q_j − q_0|` and the monomials entering each difference). The
+/// forward error of a 5×5 least-squares solve is a modest multiple of `ε/rcond`; the factor 16
+/// is a margin over the worst case measured for the least-squares schemes. The message of the
+/// error says why the fit failed or by how much the check did.
+pub fn check_quadratic_exactness(
+    offsets: &[Vec2],
+    centre: Vec2,
+    q: &Quadratic,
+    fit: impl FnOnce(&[Vec2], &mut Vec<f64>) -> Result<f64, StencilError>,
+) -> Result<(), String> {
+    let nb: Vec<Vec2> = offsets.iter().map(|o| centre + o).collect();
+    let mut weights = Vec::new();
+    let rcond = fit(&nb, &mut weights).map_err(|e| e.to_string())?;
+    let f0 = q.value(centre);
+    let got: f64 = weights
+        .iter()
+        .zip(&nb)
+        .map(|(c, x)| c * (q.value(*x) - f0))
+        .sum();
+    let size: f64 = weights
+        .iter()
+        .zip(&nb)
+        .map(|(c, x)| c.abs() * ((q.value(*x) - f0).abs() + q.magnitude(*x) + q.magnitude(centre)))
+        .sum();
+    let exact = q.laplacian(centre);
+    let tol = 16.0 * f64::EPSILON * (1.0 + 1.0 / rcond) * size;
+    if (got - exact).abs() <= tol {
+        return Ok(());
+    }
+    Err(format!(
+        "{got} vs {exact}, tolerance {tol}, rcond {rcond:e}, {} neighbours",
+        nb.len()
+    ))
+}
+
+/// The refusals of a five-unknown Taylor fit `fit(centre, neighbours, weights)` prepared with
+/// `dr = 1`, `r_e = 2.1`: four neighbours (and a fifth beyond the support) are too few, eight
+/// on a line (the x axis or a diagonal) are degenerate, and so is a neighbour at the centre;
+/// each error names the centre.
+///
+/// # Panics
+/// If a fit is accepted or refused for another reason.
+#[track_caller]
+pub fn check_taylor_refusals<T>(
+    mut fit: impl FnMut(Vec2, &[Vec2], &mut Vec<f64>) -> Result<T, StencilError>,
+) {
+    let mut w = Vec::new();
+    let mut refusal = |c: Vec2, nb: &[Vec2]| match fit(c, nb, &mut w) {
+        Ok(_) => panic!("the fit at {c} with {} neighbours was accepted", nb.len()),
+        Err(e) => e,
+    };
+    let c = Vec2::new(1.5, -0.25);
+    let mut nb: Vec<Vec2> = [(1.0, 0.0), (0.0, 1.0), (-1.0, 0.0), (0.0, -1.0)]
+        .iter()
+        .map(|&(x, y)| c + Vec2::new(x, y))
+        .collect();
+    nb.push(c + Vec2::new(2.5, 0.0));
+    let err = refusal(c, &nb);
+    let too_few = matches!(
+        err,
+        StencilError::TooFewNeighbours {
+            got: 4,
+            needed: 5,
+            ..
+        }
+    );
+    assert!(too_few, "{err:?}");
+    assert!(err.to_string().contains("(1.500000, -0.250000)"), "{err}");
+    let c = Vec2::new(-3.0, 0.5);
+    // Along the x axis the y columns vanish exactly; along a diagonal they cancel to round-off.
+    for dir in [Vec2::new(1.0, 0.0), Vec2::new(0.6, 0.8)] {
+        let line: Vec<Vec2> = [-2.0, -1.5, -1.0, -0.5, 0.5, 1.0, 1.5, 2.0]
+            .iter()
+            .map(|t| c + dir * *t)
+            .collect();
+        let err = refusal(c, &line);
+        assert!(matches!(err, StencilError::Degenerate { .. }), "{err:?}");
+        assert!(err.to_string().contains("(-3.000000, 0.500000)"), "{err}");
+    }
+    let c = Vec2::new(0.5, 0.5);
+    let mut nb = perturbed_offsets(3, 1.0, 2.1, 0.0, |_| true);
+    nb.iter_mut().for_each(|x| *x += c);
+    nb.push(c);
+    let err = refusal(c, &nb);
+    assert!(err.to_string().contains("coincides"), "{err}");
 }
 
 #[cfg(test)]

@@ -23,22 +23,20 @@
 //! The offsets are divided by `r_e` before `M` is formed, so the entries of the scaled matrix
 //! `M̂` are all of order one and its condition number measures the geometry of the
 //! neighbourhood alone; the weights are scaled back by `1/r_e²`. `M̂` is factored by Cholesky
-//! and inverted (5×5, on the stack). The neighbourhood is rejected when `M̂` is not positive
+//! and inverted (5×5, on the stack; `bcbench_core::taylor`). The neighbourhood is rejected when `M̂` is not positive
 //! definite or when its reciprocal condition number in the 1-norm,
 //! `1/(‖M̂‖₁ ‖M̂⁻¹‖₁)`, falls below `min_rcond`: the fit is singular when the neighbours
 //! are collinear or lie on a conic through the centre, since then some combination of
 //! `(h, k, h², hk, k²)` vanishes on all of them.
 
+use bcbench_core::taylor::TaylorFit;
 use bcbench_core::{StencilError, Vec2};
-use nalgebra::{Cholesky, Matrix5, Vector5};
+use nalgebra::Vector5;
 
 use crate::LeastSquaresParams;
 
 /// Registered name, used in error messages.
 pub(crate) const SCHEME: &str = "ls";
-
-/// Unknowns of the fit: the five derivatives of the Taylor expansion.
-const UNKNOWNS: usize = 5;
 
 /// Weights `c_j` with `∇²f(centre) ≈ Σ_j c_j (f_j − f_centre)` from the weighted
 /// least-squares Taylor fit (Eq. 10–17), written into `weights` (cleared first), one per
@@ -57,75 +55,27 @@ pub fn laplacian(
     re: f64,
     weights: &mut Vec<f64>,
 ) -> Result<f64, StencilError> {
-    weights.clear();
-    weights.reserve(neighbours.len());
     let inv_re = 1.0 / re;
-
-    // Pass 1: fit weights ω_j (kept in `weights`) and the lower triangle of M̂.
-    let mut m = Matrix5::<f64>::zeros();
-    let mut count = 0;
-    for (j, x) in neighbours.iter().enumerate() {
-        let s = (x - centre) * inv_re;
-        let r2 = s.norm_squared();
-        if r2 == 0.0 {
-            return Err(degenerate(
-                centre,
-                format!("neighbour {j} coincides with the centre"),
-            ));
-        }
-        let omega = if r2 < 1.0 {
-            fit_weight(1.0 / r2.sqrt() - 1.0, params.weight_power)
-        } else {
-            0.0
-        };
-        if omega > 0.0 {
-            count += 1;
-            let a = taylor_row(s);
-            m.syger(omega, &a, &a, 1.0);
-        }
-        weights.push(omega);
-    }
-    if count < UNKNOWNS {
-        return Err(StencilError::TooFewNeighbours {
-            scheme: SCHEME.into(),
-            at: centre,
-            got: count,
-            needed: UNKNOWNS,
-        });
-    }
-
-    let Some(cholesky) = Cholesky::new(m) else {
-        return Err(degenerate(
-            centre,
-            format!(
-                "the normal matrix of the Taylor fit is not positive definite \
-                 ({count} neighbours collinear or on a conic through the centre)"
-            ),
-        ));
+    // c_j = ω_j zᵀ â_j / r_e² with z = M̂⁻¹ (e_xx + e_yy).
+    let fit = TaylorFit {
+        scheme: SCHEME,
+        matrix: "the scaled normal matrix of the Taylor fit",
+        min_rcond: params.min_rcond,
+        inv_length: inv_re,
+        scale: inv_re * inv_re,
     };
-    let inverse = cholesky.inverse();
-    m.fill_upper_triangle_with_lower_triangle();
-    let rcond = 1.0 / (norm_1(&m) * norm_1(&inverse));
-    if rcond.is_nan() || rcond < params.min_rcond {
-        return Err(degenerate(
-            centre,
-            format!(
-                "reciprocal condition number (1-norm) of the scaled normal matrix is {rcond:.3e}, \
-                 below min_rcond = {:.3e} ({count} neighbours)",
-                params.min_rcond
-            ),
-        ));
-    }
-
-    // Pass 2: c_j = ω_j zᵀ â_j / r_e² with z = M̂⁻¹ (e_xx + e_yy), M̂ being symmetric.
-    let z = inverse.column(2) + inverse.column(4);
-    let unscale = inv_re * inv_re;
-    for (c, x) in weights.iter_mut().zip(neighbours) {
-        if *c != 0.0 {
-            *c *= z.dot(&taylor_row((x - centre) * inv_re)) * unscale;
+    // The fit weight ω_j of Eq. 15 from the scaled distance.
+    let weight = |d: Vec2| {
+        let r2 = (d * inv_re).norm_squared();
+        if r2 == 0.0 {
+            None
+        } else if r2 < 1.0 {
+            Some(fit_weight(1.0 / r2.sqrt() - 1.0, params.weight_power))
+        } else {
+            Some(0.0)
         }
-    }
-    Ok(rcond)
+    };
+    fit.laplacian(centre, neighbours, weights, weight, taylor_row)
 }
 
 /// One row `a = (h, k, h²/2, hk, k²/2)` of the Taylor system (Eq. 13).
@@ -140,31 +90,13 @@ fn fit_weight(w: f64, p: f64) -> f64 {
     if p == 2.0 { w * w } else { w.powf(p) }
 }
 
-/// The 1-norm (largest absolute column sum) of a 5×5 matrix.
-fn norm_1(m: &Matrix5<f64>) -> f64 {
-    m.column_iter()
-        .map(|c| c.iter().map(|v| v.abs()).sum::<f64>())
-        .fold(0.0, f64::max)
-}
-
-fn degenerate(at: Vec2, message: String) -> StencilError {
-    StencilError::Degenerate {
-        scheme: SCHEME.into(),
-        at,
-        message,
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
+    use bcbench_core::testing::lattice_where;
 
     fn lattice(re: f64, keep: impl Fn(Vec2) -> bool) -> Vec<Vec2> {
-        let ctx = bcbench_core::SchemeContext { dr: 1.0, re };
-        ctx.lattice_offsets()
-            .into_iter()
-            .filter(|o| keep(*o))
-            .collect()
+        lattice_where(&bcbench_core::SchemeContext { dr: 1.0, re }, keep)
     }
 
     /// The weights of the default parameters at the origin for neighbours `nb` within `re`.

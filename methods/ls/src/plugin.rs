@@ -2,6 +2,7 @@
 
 use bcbench_core::{
     Error, InteriorScheme, Plugin, PluginInfo, SchemeContext, Stencil, StencilError, Vec2,
+    check_param,
 };
 use serde::{Deserialize, Serialize};
 
@@ -82,20 +83,8 @@ impl Plugin for LeastSquares {
     type Params = LeastSquaresParams;
 
     fn from_params(params: LeastSquaresParams) -> Result<Self, Error> {
-        let p = params.weight_power;
-        if !(p.is_finite() && p >= 0.0) {
-            return Err(Error::Parameter {
-                name: "weight_power".into(),
-                message: format!("must be a finite number >= 0, got {p}"),
-            });
-        }
-        let r = params.min_rcond;
-        if !(0.0..1.0).contains(&r) {
-            return Err(Error::Parameter {
-                name: "min_rcond".into(),
-                message: format!("must lie in [0, 1), got {r}"),
-            });
-        }
+        check_param("weight_power", params.weight_power, 0.0..f64::INFINITY, "")?;
+        check_param("min_rcond", params.min_rcond, 0.0..1.0, "")?;
         Ok(Self { params })
     }
 }

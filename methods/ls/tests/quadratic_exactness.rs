@@ -1,10 +1,10 @@
 //! The least-squares Laplacian (Eq. 10–17) is exact for quadratics on any non-degenerate
 //! neighbourhood, and refuses degenerate ones.
 
-use bcbench_core::testing::Quadratic;
-use bcbench_core::{
-    ExactSolution, InteriorScheme, Plugin, SchemeContext, SplitMix64, StencilError, Vec2,
+use bcbench_core::testing::{
+    Quadratic, check_quadratic_exactness, check_taylor_refusals, perturbed_offsets,
 };
+use bcbench_core::{InteriorScheme, Plugin, SchemeContext, StencilError, Vec2};
 use bcbench_ls::{LeastSquares, LeastSquaresParams, laplacian};
 use proptest::prelude::*;
 use proptest::test_runner::RngSeed;
@@ -42,25 +42,17 @@ enum Region {
 /// as offsets from the centre. Points pushed beyond the support are kept: the scheme must give
 /// them zero weight.
 fn perturbed(seed: u64, dr: f64, ratio: f64, noise: f64, region: Region) -> Vec<Vec2> {
-    let mut rng = SplitMix64::new(seed);
-    let ctx = SchemeContext { dr, re: ratio * dr };
-    ctx.lattice_offsets()
+    let keep = |o: Vec2| match region {
+        Region::Full => true,
+        Region::HalfPlane | Region::FirstRow => o.y >= 0.0,
+        Region::Quadrant => o.x >= 0.0 && o.y >= 0.0,
+    };
+    perturbed_offsets(seed, dr, ratio, noise, keep)
         .into_iter()
-        .filter(|o| match region {
-            Region::Full => true,
-            Region::HalfPlane | Region::FirstRow => o.y >= 0.0,
-            Region::Quadrant => o.x >= 0.0 && o.y >= 0.0,
-        })
-        .map(|o| {
-            let rho = noise * dr * rng.next_f64().sqrt();
-            let theta = std::f64::consts::TAU * rng.next_f64();
-            let mut p = o + Vec2::new(rho * theta.cos(), rho * theta.sin());
-            match region {
-                Region::HalfPlane => p.y = p.y.abs(),
-                Region::Quadrant => p = p.abs(),
-                Region::Full | Region::FirstRow => {}
-            }
-            p
+        .map(|p| match region {
+            Region::HalfPlane => Vec2::new(p.x, p.y.abs()),
+            Region::Quadrant => p.abs(),
+            Region::Full | Region::FirstRow => p,
         })
         .collect()
 }
@@ -78,25 +70,8 @@ fn check(
     q: &Quadratic,
 ) -> Result<(), TestCaseError> {
     let params = LeastSquaresParams::default();
-    let nb: Vec<Vec2> = offsets.iter().map(|o| centre + o).collect();
-    let mut w = Vec::new();
-    let rcond = laplacian(&params, centre, &nb, ratio * dr, &mut w)
-        .map_err(|e| TestCaseError::fail(e.to_string()))?;
-    let f0 = q.value(centre);
-    let got: f64 = w.iter().zip(&nb).map(|(c, x)| c * (q.value(*x) - f0)).sum();
-    let size: f64 = w
-        .iter()
-        .zip(&nb)
-        .map(|(c, x)| c.abs() * ((q.value(*x) - f0).abs() + q.magnitude(*x) + q.magnitude(centre)))
-        .sum();
-    let exact = q.laplacian(centre);
-    let tol = 16.0 * f64::EPSILON * (1.0 + 1.0 / rcond) * size;
-    prop_assert!(
-        (got - exact).abs() <= tol,
-        "{got} vs {exact}, tolerance {tol}, rcond {rcond:e}, {} neighbours",
-        nb.len()
-    );
-    Ok(())
+    let fit = |nb: &[Vec2], w: &mut Vec<f64>| laplacian(&params, centre, nb, ratio * dr, w);
+    check_quadratic_exactness(offsets, centre, q, fit).map_err(TestCaseError::fail)
 }
 
 fn config() -> ProptestConfig {
@@ -167,43 +142,15 @@ fn exact_on_the_perfect_lattice_for_the_monomials() {
     }
 }
 
+/// Too few, collinear and coincident neighbours are refused.
 #[test]
-fn four_neighbours_are_too_few() {
-    let c = Vec2::new(1.5, -0.25);
-    let mut nb: Vec<Vec2> = [(1.0, 0.0), (0.0, 1.0), (-1.0, 0.0), (0.0, -1.0)]
-        .iter()
-        .map(|&(x, y)| c + Vec2::new(x, y))
-        .collect();
-    // A fifth point outside the support does not count.
-    nb.push(c + Vec2::new(2.5, 0.0));
-    let err = refusal(c, &nb);
-    assert!(
-        matches!(
-            err,
-            StencilError::TooFewNeighbours {
-                got: 4,
-                needed: 5,
-                ..
-            }
-        ),
-        "{err:?}"
-    );
-    assert!(err.to_string().contains("(1.500000, -0.250000)"), "{err}");
-}
-
-#[test]
-fn collinear_neighbours_are_degenerate() {
-    let c = Vec2::new(-3.0, 0.5);
-    // Along the x axis the y columns vanish exactly; along a diagonal they cancel to round-off.
-    for dir in [Vec2::new(1.0, 0.0), Vec2::new(0.6, 0.8)] {
-        let nb: Vec<Vec2> = [-2.0, -1.5, -1.0, -0.5, 0.5, 1.0, 1.5, 2.0]
-            .iter()
-            .map(|t| c + dir * *t)
-            .collect();
-        let err = refusal(c, &nb);
-        assert!(matches!(err, StencilError::Degenerate { .. }), "{err:?}");
-        assert!(err.to_string().contains("(-3.000000, 0.500000)"), "{err}");
-    }
+fn degenerate_neighbourhoods_are_refused() {
+    check_taylor_refusals(|c, nb, w| {
+        scheme()
+            .prepare(&SchemeContext { dr: 1.0, re: 2.1 })
+            .unwrap()
+            .laplacian(c, nb, w)
+    });
 }
 
 /// Points on a circle through the centre satisfy `x² + y² − 2ρx = 0`, a combination of the
@@ -219,14 +166,4 @@ fn neighbours_on_a_conic_through_the_centre_are_degenerate() {
         .collect();
     let err = refusal(Vec2::zeros(), &nb);
     assert!(matches!(err, StencilError::Degenerate { .. }), "{err:?}");
-}
-
-#[test]
-fn a_coincident_neighbour_is_degenerate() {
-    let c = Vec2::new(0.5, 0.5);
-    let mut nb = perturbed(3, 1.0, 2.1, 0.0, Region::Full);
-    nb.iter_mut().for_each(|x| *x += c);
-    nb.push(c);
-    let err = refusal(c, &nb);
-    assert!(err.to_string().contains("coincides"), "{err}");
 }

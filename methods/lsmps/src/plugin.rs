@@ -1,9 +1,10 @@
 //! The registered interior scheme `"lsmps"`.
 
 use bcbench_core::{
-    Error, InteriorScheme, Plugin, PluginInfo, SchemeContext, Stencil, StencilError,
+    Error, InteriorScheme, Plugin, PluginInfo, SchemeContext, Stencil, StencilError, check_param,
 };
 use serde::{Deserialize, Serialize};
+use std::ops::Bound;
 
 use crate::Prepared;
 use crate::stencil::SCHEME;
@@ -73,27 +74,15 @@ impl Plugin for Lsmps {
     type Params = LsmpsParams;
 
     fn from_params(params: LsmpsParams) -> Result<Self, Error> {
-        let k = params.weight_exponent;
-        if !(k.is_finite() && k >= 0.0) {
-            return Err(Error::Parameter {
-                name: "weight_exponent".into(),
-                message: format!("must be a finite number >= 0, got {k}"),
-            });
-        }
-        let s = params.rs_factor;
-        if !(s > 0.0 && s <= 10.0) {
-            return Err(Error::Parameter {
-                name: "rs_factor".into(),
-                message: format!("must lie in (0, 10] (units of dr), got {s}"),
-            });
-        }
-        let r = params.min_rcond;
-        if !(0.0..1.0).contains(&r) {
-            return Err(Error::Parameter {
-                name: "min_rcond".into(),
-                message: format!("must lie in [0, 1), got {r}"),
-            });
-        }
+        check_param(
+            "weight_exponent",
+            params.weight_exponent,
+            0.0..f64::INFINITY,
+            "",
+        )?;
+        let above_zero = (Bound::Excluded(0.0), Bound::Included(10.0));
+        check_param("rs_factor", params.rs_factor, above_zero, " (units of dr)")?;
+        check_param("min_rcond", params.min_rcond, 0.0..1.0, "")?;
         Ok(Self { params })
     }
 }

@@ -20,16 +20,15 @@
 //! 1-norm falls below `min_rcond`: the fit is singular when the neighbours are collinear or lie
 //! on a conic through the centre.
 
+use bcbench_core::neighbourhood::check_context;
+use bcbench_core::taylor::TaylorFit;
 use bcbench_core::{SchemeContext, Stencil, StencilError, Vec2};
-use nalgebra::{Cholesky, Matrix5, Vector5};
+use nalgebra::Vector5;
 
 use crate::LsmpsParams;
 
 /// Registered name, used in error messages.
 pub(crate) const SCHEME: &str = "lsmps";
-
-/// Unknowns of the fit: the five derivatives of L6.
-const UNKNOWNS: usize = 5;
 
 /// The scheme prepared for one case: the support radius `r_e`, the scaling length `r_s` and
 /// the validated parameters.
@@ -46,16 +45,7 @@ impl Prepared {
     /// Fails with [`StencilError::Degenerate`] (at the origin) when `dr` or `r_e` is not a
     /// positive finite number.
     pub fn new(params: &LsmpsParams, ctx: &SchemeContext) -> Result<Self, StencilError> {
-        let valid = |v: f64| v.is_finite() && v > 0.0;
-        if !(valid(ctx.dr) && valid(ctx.re)) {
-            return Err(degenerate(
-                Vec2::zeros(),
-                format!(
-                    "spacing dr = {} and support radius r_e = {} must be positive",
-                    ctx.dr, ctx.re
-                ),
-            ));
-        }
+        check_context(SCHEME, ctx)?;
         Ok(Self {
             re: ctx.re,
             rs: params.rs_factor * ctx.dr,
@@ -98,67 +88,20 @@ impl Prepared {
         neighbours: &[Vec2],
         weights: &mut Vec<f64>,
     ) -> Result<f64, StencilError> {
-        weights.clear();
-        weights.reserve(neighbours.len());
         let inv_rs = 1.0 / self.rs;
-        let mut m = Matrix5::<f64>::zeros();
-        let mut count = 0;
-        for (j, x) in neighbours.iter().enumerate() {
-            let d = x - centre;
-            let r = d.norm();
-            if r == 0.0 {
-                return Err(degenerate(
-                    centre,
-                    format!("neighbour {j} coincides with the centre"),
-                ));
-            }
-            let w = self.weight(r);
-            if w > 0.0 {
-                count += 1;
-                let p = monomials(d * inv_rs);
-                m.syger(w, &p, &p, 1.0);
-            }
-            weights.push(w);
-        }
-        if count < UNKNOWNS {
-            return Err(StencilError::TooFewNeighbours {
-                scheme: SCHEME.into(),
-                at: centre,
-                got: count,
-                needed: UNKNOWNS,
-            });
-        }
-        let Some(cholesky) = Cholesky::new(m) else {
-            return Err(degenerate(
-                centre,
-                format!(
-                    "the moment matrix is not positive definite ({count} neighbours collinear \
-                     or on a conic through the centre)"
-                ),
-            ));
+        // Rows 3 and 5 of H M⁻¹ are (2/r_s²) times rows 3 and 5 of M⁻¹.
+        let fit = TaylorFit {
+            scheme: SCHEME,
+            matrix: "the moment matrix",
+            min_rcond: self.min_rcond,
+            inv_length: inv_rs,
+            scale: 2.0 * inv_rs * inv_rs,
         };
-        let inverse = cholesky.inverse();
-        m.fill_upper_triangle_with_lower_triangle();
-        let rcond = 1.0 / (norm_1(&m) * norm_1(&inverse));
-        if rcond.is_nan() || rcond < self.min_rcond {
-            return Err(degenerate(
-                centre,
-                format!(
-                    "reciprocal condition number (1-norm) of the moment matrix is {rcond:.3e}, \
-                     below min_rcond = {:.3e} ({count} neighbours)",
-                    self.min_rcond
-                ),
-            ));
-        }
-        // Rows 3 and 5 of H M⁻¹ are (2/r_s²) times rows 3 and 5 of M⁻¹; M⁻¹ is symmetric.
-        let z = inverse.column(2) + inverse.column(4);
-        let scale = 2.0 * inv_rs * inv_rs;
-        for (c, x) in weights.iter_mut().zip(neighbours) {
-            if *c != 0.0 {
-                *c *= z.dot(&monomials((x - centre) * inv_rs)) * scale;
-            }
-        }
-        Ok(rcond)
+        let weight = |d: Vec2| {
+            let r = d.norm();
+            (r != 0.0).then(|| self.weight(r))
+        };
+        fit.laplacian(centre, neighbours, weights, weight, monomials)
     }
 }
 
@@ -179,24 +122,10 @@ fn monomials(s: Vec2) -> Vector5<f64> {
     Vector5::new(s.x, s.y, s.x * s.x, s.x * s.y, s.y * s.y)
 }
 
-/// The 1-norm (largest absolute column sum) of a 5×5 matrix.
-fn norm_1(m: &Matrix5<f64>) -> f64 {
-    m.column_iter()
-        .map(|c| c.iter().map(|v| v.abs()).sum::<f64>())
-        .fold(0.0, f64::max)
-}
-
-fn degenerate(at: Vec2, message: String) -> StencilError {
-    StencilError::Degenerate {
-        scheme: SCHEME.into(),
-        at,
-        message,
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
+    use bcbench_core::testing::lattice_where;
 
     fn prepared(dr: f64, ratio: f64) -> Prepared {
         let ctx = SchemeContext { dr, re: ratio * dr };
@@ -230,11 +159,7 @@ mod tests {
     #[test]
     fn weights_do_not_depend_on_the_scaling_length() {
         let ctx = SchemeContext { dr: 0.1, re: 0.21 };
-        let nb: Vec<Vec2> = ctx
-            .lattice_offsets()
-            .into_iter()
-            .filter(|o| o.y >= 0.0)
-            .collect();
+        let nb = lattice_where(&ctx, |o| o.y >= 0.0);
         let mut out = Vec::new();
         for rs_factor in [0.5, 1.0, 2.1] {
             let params = LsmpsParams {
@@ -258,11 +183,7 @@ mod tests {
     #[test]
     fn other_weight_exponents_are_applied() {
         let ctx = SchemeContext { dr: 1.0, re: 2.1 };
-        let nb: Vec<Vec2> = ctx
-            .lattice_offsets()
-            .into_iter()
-            .filter(|o| o.y >= 0.0)
-            .collect();
+        let nb = lattice_where(&ctx, |o| o.y >= 0.0);
         let flat = LsmpsParams {
             weight_exponent: 0.0,
             ..LsmpsParams::default()

@@ -13,10 +13,11 @@
 //! Eq. 18 is written here in difference form `φ_j − φ_i`, as printed; the pressure-gradient
 //! variant with `φ_j − min φ` used in MPS flow solvers is a different operator.
 
+use bcbench_core::neighbourhood::{neighbour_weights, no_neighbours};
 use bcbench_core::{StencilError, Vec2};
 
 use crate::Kernel;
-use crate::kernel::{coincident, no_neighbours};
+use crate::kernel::SCHEME;
 use crate::laplacian::DIM;
 
 /// Vector weights `g_j` with `∇φ(centre) ≈ Σ_j g_j (φ_j − φ_centre)` by the MPS gradient
@@ -32,22 +33,15 @@ pub fn gradient(
     neighbours: &[Vec2],
     weights: &mut Vec<Vec2>,
 ) -> Result<(), StencilError> {
-    weights.clear();
-    weights.reserve(neighbours.len());
     let scale = DIM / kernel.n0;
     let mut any = false;
-    for (j, x) in neighbours.iter().enumerate() {
-        let d = x - centre;
-        let r2 = d.norm_squared();
-        if r2 == 0.0 {
-            return Err(coincident(centre, j));
-        }
+    neighbour_weights(SCHEME, centre, neighbours, weights, |d, r2| {
         let w = kernel.weight(r2.sqrt());
         any |= w > 0.0;
-        weights.push(d * (scale * w / r2));
-    }
+        d * (scale * w / r2)
+    })?;
     if !any {
-        return Err(no_neighbours(centre));
+        return Err(no_neighbours(SCHEME, centre));
     }
     Ok(())
 }
@@ -55,7 +49,7 @@ pub fn gradient(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use bcbench_core::testing::Quadratic;
+    use bcbench_core::testing::{Quadratic, lattice_where};
     use bcbench_core::{ExactSolution, SchemeContext, SplitMix64};
 
     fn apply(g: &[Vec2], nb: &[Vec2], c: Vec2, f: impl Fn(Vec2) -> f64) -> Vec2 {
@@ -97,11 +91,7 @@ mod tests {
         let ctx = SchemeContext { dr: 1.0, re: 2.1 };
         let k = Kernel::lattice(&ctx).unwrap();
         let c = Vec2::zeros();
-        let nb: Vec<Vec2> = ctx
-            .lattice_offsets()
-            .into_iter()
-            .filter(|o| o.y >= 0.0)
-            .collect();
+        let nb = lattice_where(&ctx, |o| o.y >= 0.0);
         let mut g = Vec::new();
         gradient(&k, c, &nb, &mut g).unwrap();
         let got = apply(&g, &nb, c, |x| x.y);

@@ -12,7 +12,7 @@
 //! The kernel is singular at `r = 0`; callers reject a neighbour that coincides with the centre
 //! before evaluating it.
 
-use bcbench_core::{Error, SchemeContext, StencilError, Vec2};
+use bcbench_core::{Error, SchemeContext};
 
 /// Registered name, used in error messages.
 pub(crate) const SCHEME: &str = "mps";
@@ -64,25 +64,6 @@ impl Kernel {
 #[inline]
 fn weight(r: f64, re: f64) -> f64 {
     if r < re { re / r - 1.0 } else { 0.0 }
-}
-
-/// A neighbour at the centre itself: the kernel is infinite there.
-pub(crate) fn coincident(at: Vec2, j: usize) -> StencilError {
-    StencilError::Degenerate {
-        scheme: SCHEME.into(),
-        at,
-        message: format!("neighbour {j} coincides with the centre"),
-    }
-}
-
-/// No neighbour with a positive weight (none strictly inside `r_e`).
-pub(crate) fn no_neighbours(at: Vec2) -> StencilError {
-    StencilError::TooFewNeighbours {
-        scheme: SCHEME.into(),
-        at,
-        got: 0,
-        needed: 1,
-    }
 }
 
 /// The perfect lattice has no site within `r_e`, so `n0` is zero (or `dr`, `r_e` are invalid).

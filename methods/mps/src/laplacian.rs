@@ -13,11 +13,12 @@
 //! lattice, for instance). On irregular particles it is inconsistent: the error does not shrink
 //! under refinement.
 
+use bcbench_core::neighbourhood::{neighbour_weights, no_neighbours};
 use bcbench_core::{StencilError, Vec2};
 use serde::{Deserialize, Serialize};
 
 use crate::Kernel;
-use crate::kernel::{coincident, no_neighbours};
+use crate::kernel::SCHEME;
 
 /// Spatial dimension `d` of Eq. 18 and 20.
 pub(crate) const DIM: f64 = 2.0;
@@ -49,21 +50,15 @@ pub fn laplacian(
     neighbours: &[Vec2],
     weights: &mut Vec<f64>,
 ) -> Result<(), StencilError> {
-    weights.clear();
-    weights.reserve(neighbours.len());
     let (mut density, mut moment) = (0.0, 0.0);
-    for (j, x) in neighbours.iter().enumerate() {
-        let r2 = (x - centre).norm_squared();
-        if r2 == 0.0 {
-            return Err(coincident(centre, j));
-        }
+    neighbour_weights(SCHEME, centre, neighbours, weights, |_, r2| {
         let w = kernel.weight(r2.sqrt());
         density += w;
         moment += w * r2;
-        weights.push(w);
-    }
+        w
+    })?;
     if density <= 0.0 {
-        return Err(no_neighbours(centre));
+        return Err(no_neighbours(SCHEME, centre));
     }
     let lambda = match lambda {
         Lambda::Lattice => kernel.lambda,
@@ -80,6 +75,7 @@ pub fn laplacian(
 mod tests {
     use super::*;
     use bcbench_core::SchemeContext;
+    use bcbench_core::testing::lattice_where;
 
     fn ctx() -> SchemeContext {
         SchemeContext { dr: 0.1, re: 0.21 }
@@ -114,11 +110,7 @@ mod tests {
         let ctx = ctx();
         let k = Kernel::lattice(&ctx).unwrap();
         let c = Vec2::new(0.0, 0.0);
-        let nb: Vec<Vec2> = ctx
-            .lattice_offsets()
-            .into_iter()
-            .filter(|o| o.y >= 0.0)
-            .collect();
+        let nb = lattice_where(&ctx, |o| o.y >= 0.0);
         let mut w = Vec::new();
         laplacian(&k, Lambda::Local, c, &nb, &mut w).unwrap();
         let density: f64 = nb.iter().map(|x| k.weight(x.norm())).sum();

@@ -1,6 +1,6 @@
 //! Where the MPS Laplacian (Eq. 20) is exact and where it is not.
 
-use bcbench_core::testing::Quadratic;
+use bcbench_core::testing::{Quadratic, in_disc, perturbed_offsets};
 use bcbench_core::{ExactSolution, InteriorScheme, Plugin, SchemeContext, SplitMix64, Vec2};
 use bcbench_mps::{Lambda, Mps, MpsParams};
 use proptest::prelude::*;
@@ -19,13 +19,6 @@ fn weights(mps: &Mps, ctx: &SchemeContext, c: Vec2, nb: &[Vec2]) -> Vec<f64> {
 
 fn apply(w: &[f64], nb: &[Vec2], c: Vec2, f: impl Fn(Vec2) -> f64) -> f64 {
     w.iter().zip(nb).map(|(w, x)| w * (f(*x) - f(c))).sum()
-}
-
-/// A point uniformly distributed in the disc of radius `r`.
-fn in_disc(rng: &mut SplitMix64, r: f64) -> Vec2 {
-    let rho = r * rng.next_f64().sqrt();
-    let theta = std::f64::consts::TAU * rng.next_f64();
-    Vec2::new(rho * theta.cos(), rho * theta.sin())
 }
 
 fn config() -> ProptestConfig {
@@ -132,13 +125,8 @@ fn inconsistent_on_perturbed_particles() {
 fn local_lambda_is_also_inconsistent_on_perturbed_particles() {
     let mps = scheme(Lambda::Local);
     let ctx = SchemeContext { dr: 1.0, re: 2.1 };
-    let mut rng = SplitMix64::new(7);
     let c = Vec2::zeros();
-    let nb: Vec<Vec2> = ctx
-        .lattice_offsets()
-        .iter()
-        .map(|o| o + in_disc(&mut rng, 0.1))
-        .collect();
+    let nb = perturbed_offsets(7, ctx.dr, 2.1, 0.1, |_| true);
     let w = weights(&mps, &ctx, c, &nb);
     let got = apply(&w, &nb, c, |x| x.x * x.x - x.y * x.y);
     assert!(got.abs() > 1e-6, "{got}");

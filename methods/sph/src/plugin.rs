@@ -1,7 +1,7 @@
 //! The registered interior scheme `"sph"`.
 
 use bcbench_core::{
-    Error, InteriorScheme, Plugin, PluginInfo, SchemeContext, Stencil, StencilError,
+    Error, InteriorScheme, Plugin, PluginInfo, SchemeContext, Stencil, StencilError, check_param,
 };
 use serde::{Deserialize, Serialize};
 
@@ -87,13 +87,7 @@ impl Plugin for Sph {
     type Params = SphParams;
 
     fn from_params(params: SphParams) -> Result<Self, Error> {
-        let e = params.eta;
-        if !(0.0..=1.0).contains(&e) {
-            return Err(Error::Parameter {
-                name: "eta".into(),
-                message: format!("must lie in [0, 1] (units of h), got {e}"),
-            });
-        }
+        check_param("eta", params.eta, 0.0..=1.0, " (units of h)")?;
         Ok(Self { params })
     }
 }

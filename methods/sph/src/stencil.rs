@@ -24,6 +24,7 @@
 //! not consistent: it is exact for linear functions only on point-symmetric neighbourhoods,
 //! and reproduces `∇²(x²) = 2` only up to the lattice quadrature error of the kernel (README).
 
+use bcbench_core::neighbourhood::{check_context, neighbour_weights, no_neighbours};
 use bcbench_core::{SchemeContext, Stencil, StencilError, Vec2};
 
 use crate::{Kernel, Normalisation, SphParams};
@@ -48,17 +49,7 @@ impl Prepared {
     /// normalisation). Fails with [`StencilError::Degenerate`] (at the origin) when
     /// `dr` or `r_e` is not a positive finite number.
     pub fn new(params: &SphParams, ctx: &SchemeContext) -> Result<Self, StencilError> {
-        let valid = |v: f64| v.is_finite() && v > 0.0;
-        if !(valid(ctx.dr) && valid(ctx.re)) {
-            return Err(StencilError::Degenerate {
-                scheme: SCHEME.into(),
-                at: Vec2::zeros(),
-                message: format!(
-                    "spacing dr = {} and support radius r_e = {} must be positive",
-                    ctx.dr, ctx.re
-                ),
-            });
-        }
+        check_context(SCHEME, ctx)?;
         let h = ctx.re / params.kernel.support();
         let eta = params.eta * h;
         let mut prepared = Self {
@@ -109,29 +100,14 @@ impl Prepared {
         neighbours: &[Vec2],
         weights: &mut Vec<f64>,
     ) -> Result<(), StencilError> {
-        weights.clear();
-        weights.reserve(neighbours.len());
         let mut any = false;
-        for (j, x) in neighbours.iter().enumerate() {
-            let r2 = (x - centre).norm_squared();
-            if r2 == 0.0 {
-                return Err(StencilError::Degenerate {
-                    scheme: SCHEME.into(),
-                    at: centre,
-                    message: format!("neighbour {j} coincides with the centre"),
-                });
-            }
+        neighbour_weights(SCHEME, centre, neighbours, weights, |_, r2| {
             let c = self.weight(r2);
             any |= c > 0.0;
-            weights.push(c);
-        }
+            c
+        })?;
         if !any {
-            return Err(StencilError::TooFewNeighbours {
-                scheme: SCHEME.into(),
-                at: centre,
-                got: 0,
-                needed: 1,
-            });
+            return Err(no_neighbours(SCHEME, centre));
         }
         Ok(())
     }
