@@ -71,6 +71,16 @@ pub struct Counts {
     pub xpass: usize,
 }
 
+impl Counts {
+    /// `P passed, F failed, S skipped, X xfail, Y xpass`: the verdicts, the grades aside.
+    fn verdicts(&self) -> String {
+        format!(
+            "{} passed, {} failed, {} skipped, {} xfail, {} xpass",
+            self.passed, self.failed, self.skipped, self.xfail, self.xpass
+        )
+    }
+}
+
 /// Every check of every pair, in battery order within pair order.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Scorecard {
@@ -153,15 +163,11 @@ impl Scorecard {
     fn totals(&self) -> String {
         let c = self.counts();
         format!(
-            "{} checks on {} pair{}: {} passed, {} failed, {} skipped, {} xfail, {} xpass; patch grade: {} exact, {} inexact",
+            "{} checks on {} pair{}: {}; patch grade: {} exact, {} inexact",
             self.results.len(),
             self.pairs().len(),
             if self.pairs().len() == 1 { "" } else { "s" },
-            c.passed,
-            c.failed,
-            c.skipped,
-            c.xfail,
-            c.xpass,
+            c.verdicts(),
             c.exact,
             c.inexact
         )
@@ -174,12 +180,8 @@ impl Scorecard {
         };
         let c = part.counts();
         format!(
-            "{} passed, {} failed, {} skipped, {} xfail, {} xpass; patch {}/{} exact",
-            c.passed,
-            c.failed,
-            c.skipped,
-            c.xfail,
-            c.xpass,
+            "{}; patch {}/{} exact",
+            c.verdicts(),
             c.exact,
             c.exact + c.inexact
         )

@@ -123,22 +123,31 @@ impl Field for String {
     }
 }
 
-impl Field for Option<f64> {
-    const KIND: ColumnKind = ColumnKind::F64;
-    const NULLABLE: bool = true;
-    fn to_cell(&self) -> Cell {
-        Cell::F64(*self)
-    }
-    fn from_cell(cell: Cell) -> Result<Self, String> {
-        match cell {
-            Cell::F64(v) => Ok(v),
-            other => Err(mismatch("a number", &other)),
+/// [`Field`] for a nullable column of `$t`: the cell `Cell::$variant` holds the `Option`
+/// itself (empty for `None`); any other cell is a mismatch, reported as `$what` expected.
+macro_rules! nullable_field {
+    ($t:ty, $variant:ident, $what:literal, $schema:tt) => {
+        impl Field for Option<$t> {
+            const KIND: ColumnKind = ColumnKind::$variant;
+            const NULLABLE: bool = true;
+            fn to_cell(&self) -> Cell {
+                Cell::$variant(*self)
+            }
+            fn from_cell(cell: Cell) -> Result<Self, String> {
+                match cell {
+                    Cell::$variant(v) => Ok(v),
+                    other => Err(mismatch($what, &other)),
+                }
+            }
+            fn json_schema() -> Value {
+                json!($schema)
+            }
         }
-    }
-    fn json_schema() -> Value {
-        json!({ "type": ["number", "null"] })
-    }
+    };
 }
+
+nullable_field!(f64, F64, "a number", { "type": ["number", "null"] });
+nullable_field!(u64, U64, "a count", { "type": ["integer", "null"], "minimum": 0 });
 
 /// A plain float is written as a cell that is never empty; JSON has no NaN, so a non-finite
 /// value comes back from a log as an empty cell, read as NaN.
@@ -153,23 +162,6 @@ impl Field for f64 {
     }
     fn json_schema() -> Value {
         json!({ "type": "number" })
-    }
-}
-
-impl Field for Option<u64> {
-    const KIND: ColumnKind = ColumnKind::U64;
-    const NULLABLE: bool = true;
-    fn to_cell(&self) -> Cell {
-        Cell::U64(*self)
-    }
-    fn from_cell(cell: Cell) -> Result<Self, String> {
-        match cell {
-            Cell::U64(v) => Ok(v),
-            other => Err(mismatch("a count", &other)),
-        }
-    }
-    fn json_schema() -> Value {
-        json!({ "type": ["integer", "null"], "minimum": 0 })
     }
 }
 

@@ -149,14 +149,15 @@ impl Resolver<'_> {
     }
 }
 
-/// Merges duplicate columns and sorts by column.
-fn merge(mut terms: Vec<(usize, f64)>) -> Vec<(usize, f64)> {
+/// Sorts `terms` by key (stably: equal keys keep their order) and adds up the coefficients
+/// of equal keys, in that order; exact zeros are kept.
+pub fn merge_terms<K: Ord + Copy>(mut terms: Vec<(K, f64)>) -> Vec<(K, f64)> {
     terms.sort_by_key(|t| t.0);
-    let mut out: Vec<(usize, f64)> = Vec::with_capacity(terms.len());
-    for (j, v) in terms {
+    let mut out: Vec<(K, f64)> = Vec::with_capacity(terms.len());
+    for (k, v) in terms {
         match out.last_mut() {
-            Some(last) if last.0 == j => last.1 += v,
-            _ => out.push((j, v)),
+            Some(last) if last.0 == k => last.1 += v,
+            _ => out.push((k, v)),
         }
     }
     out
@@ -301,7 +302,7 @@ pub fn assemble(setup: &Setup<'_>, disc: Discretisation) -> Result<Assembled, Er
                 rows.len()
             )));
         }
-        rows.push(merge(terms));
+        rows.push(merge_terms(terms));
         rhs.push(f);
     }
     let bordered = setup.problem.is_pure_neumann() && rows.iter().all(|t| annihilates_constants(t));

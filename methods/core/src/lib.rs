@@ -19,7 +19,7 @@
 //! nothing but its public API.
 #![deny(missing_docs)]
 
-pub use assembly::{Assembled, assemble};
+pub use assembly::{Assembled, assemble, merge_terms};
 pub use error::{Error, EvaluationError, GeometryError, SolutionError, StencilError};
 pub use evaluation::{Evaluation, evaluate, evaluate_checked};
 pub use geometry::{Arc, BoundaryPoint, Domain, Nearest, Piece, Segment, Vertex, shapes};

@@ -188,6 +188,66 @@ macro_rules! validated_plugin {
     }};
 }
 
+/// [`validated_plugin!`] for a boundary treatment, plus its [`BoundaryTreatment`] impl: the
+/// declared `capabilities` and `discretise`, a closure `|treatment: &Self, setup| -> Result<
+/// Discretisation, Error>` (the treatment is passed in, as `self` cannot be).
+///
+/// ```
+/// # use bcbench_core::{Capabilities, Discretisation, Error};
+/// #[derive(Debug, Default, serde::Serialize, serde::Deserialize)]
+/// pub struct WallParams {
+///     pub depth: f64,
+/// }
+/// impl WallParams {
+///     fn validate(&self) -> Result<(), Error> {
+///         bcbench_core::check_param("depth", self.depth, 0.0..=1.0, "")
+///     }
+/// }
+/// pub struct Wall {
+///     params: WallParams,
+/// }
+/// bcbench_core::boundary_plugin!(Wall(WallParams) {
+///     name: "wall",
+///     summary: "a wall",
+///     reference: "none",
+///     capabilities: Capabilities::CONVEX,
+///     discretise: |_wall: &Self, _setup| Ok(Discretisation::default()),
+/// });
+/// use bcbench_core::{BoundaryTreatment, Plugin};
+/// let wall = Wall::from_params(WallParams::default()).unwrap();
+/// assert_eq!(wall.capabilities(), Capabilities::CONVEX);
+/// assert!(Wall::from_params(WallParams { depth: 2.0 }).is_err());
+/// ```
+#[macro_export]
+macro_rules! boundary_plugin {
+    ($ty:ident $(($params:ty))? {
+        name: $name:expr,
+        summary: $summary:expr,
+        reference: $reference:expr,
+        capabilities: $capabilities:expr,
+        discretise: $discretise:expr $(,)?
+    }) => {
+        $crate::validated_plugin!($ty $(($params))? {
+            name: $name,
+            summary: $summary,
+            reference: $reference,
+        });
+
+        impl $crate::BoundaryTreatment for $ty {
+            fn capabilities(&self) -> $crate::Capabilities {
+                $capabilities
+            }
+
+            fn discretise(
+                &self,
+                setup: &$crate::Setup<'_>,
+            ) -> ::std::result::Result<$crate::Discretisation, $crate::Error> {
+                ($discretise)(self, setup)
+            }
+        }
+    };
+}
+
 /// A plugin the registry can build from manifest parameters: a [`BoundaryTreatment`] (then
 /// it is a [`BoundaryPlugin`]) or an [`InteriorScheme`] (an [`InteriorPlugin`]).
 ///

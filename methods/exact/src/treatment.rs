@@ -1,8 +1,7 @@
 //! The registered treatment `"exact"`.
 
 use bcbench_core::{
-    Affine, BoundaryTreatment, Discretisation, Error, Ghost, Plugin, PluginInfo, Setup,
-    SolutionError,
+    Affine, BoundaryTreatment, Discretisation, Error, Ghost, Setup, SolutionError, check_param,
 };
 
 /// Parameters, as written in a manifest (every field optional).
@@ -27,24 +26,18 @@ pub struct Exact {
     params: ExactParams,
 }
 
-impl Plugin for Exact {
-    const INFO: PluginInfo = PluginInfo {
-        name: "exact",
-        summary: "reference: the lattice continued past the wall with exact values (the interior scheme's own error)",
-        reference: "bcbench reference treatment (no wall model: exact ghost values)",
-    };
-    type Params = ExactParams;
-
-    fn from_params(params: ExactParams) -> Result<Self, Error> {
-        if !(params.depth >= 1.0 && params.depth <= 3.0) {
-            return Err(Error::Parameter {
-                name: "depth".into(),
-                message: format!("must lie in [1, 3] (units of r_e), got {}", params.depth),
-            });
-        }
-        Ok(Self { params })
+impl ExactParams {
+    /// `depth` must lie in `[1, 3]` (units of `r_e`).
+    pub fn validate(&self) -> Result<(), Error> {
+        check_param("depth", self.depth, 1.0..=3.0, " (units of r_e)")
     }
 }
+
+bcbench_core::validated_plugin!(Exact(ExactParams) {
+    name: "exact",
+    summary: "reference: the lattice continued past the wall with exact values (the interior scheme's own error)",
+    reference: "bcbench reference treatment (no wall model: exact ghost values)",
+});
 
 impl BoundaryTreatment for Exact {
     fn discretise(&self, setup: &Setup<'_>) -> Result<Discretisation, Error> {

@@ -12,7 +12,7 @@ mod support;
 use std::sync::Arc;
 
 use bcbench_core::testing::{Case, Series, paper_box, paper_quarter_disc, paper_triangle};
-use bcbench_core::{ConditionKind, InteriorScheme, Plugin, TaylorGreen};
+use bcbench_core::{ConditionKind, Plugin, TaylorGreen};
 use bcbench_lrbp::Lrbp;
 
 fn main() {
@@ -26,12 +26,7 @@ fn main() {
         "quarter" => paper_quarter_disc(),
         other => panic!("unknown shape {other}"),
     };
-    let (mps, ls) = (support::mps(), support::ls());
-    let interior: &dyn InteriorScheme = match scheme {
-        "mps" => &mps,
-        "ls" => &ls,
-        other => panic!("unknown scheme {other}"),
-    };
+    let interior = support::scheme(scheme);
     let lrbp = Lrbp::from_params(params).expect("valid parameters");
     let case = Case::new(
         domain,
@@ -43,7 +38,7 @@ fn main() {
         &case,
         &ns,
         &lrbp,
-        interior,
+        interior.as_ref(),
     );
     for o in &series.rows {
         let t = o.case.timings;

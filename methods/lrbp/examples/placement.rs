@@ -18,9 +18,7 @@ use std::f64::consts::PI;
 use std::sync::Arc;
 
 use bcbench_core::testing::{Case, l_shape, notched_pentagon};
-use bcbench_core::{
-    ConditionKind, ExactSolution, Expression, InteriorScheme, Plugin, SplitMix64, global_order,
-};
+use bcbench_core::{ConditionKind, ExactSolution, Expression, Plugin, SplitMix64, global_order};
 use bcbench_lrbp::Lrbp;
 
 /// One solved offset: its L2 error, the offset and the diagnostics.
@@ -51,12 +49,7 @@ fn main() {
             .collect(),
         other => panic!("unknown condition {other}"),
     };
-    let (mps, ls) = (support::mps(), support::ls());
-    let interior: &dyn InteriorScheme = match scheme {
-        "mps" => &mps,
-        "ls" => &ls,
-        other => panic!("unknown scheme {other}"),
-    };
+    let interior = support::scheme(scheme);
     let lrbp = Lrbp::from_params(params).expect("valid parameters");
     let solution = Arc::new(Expression::parse("exp(x/3)*sin(y/2) + x^2/7").expect("valid"));
     let case_solution = solution.clone();
@@ -76,7 +69,7 @@ fn main() {
             let case = Case::new(domain.clone(), solution.clone(), &conditions)
                 .nodes(n)
                 .offset(o);
-            match case.run(&lrbp, interior) {
+            match case.run(&lrbp, interior.as_ref()) {
                 Ok(out) => {
                     let asm = &out.case.assembled;
                     let mut weakest = (f64::INFINITY, 0usize);

@@ -79,14 +79,7 @@ impl Context<'_> {
                 terms.push((node, w * c));
             }
         }
-        terms.sort_by_key(|t| t.0);
-        let mut merged: Vec<(NodeRef, f64)> = Vec::with_capacity(terms.len());
-        for (node, c) in terms {
-            match merged.last_mut() {
-                Some(last) if last.0 == node => last.1 += c,
-                _ => merged.push((node, c)),
-            }
-        }
+        let mut merged = bcbench_core::merge_terms(terms);
         merged.retain(|t| t.1 != 0.0);
         Ok((merged, w * rows.iter().map(|r| r.rhs).sum::<f64>()))
     }

@@ -1,6 +1,6 @@
 //! The registered boundary treatment `"lrbp"`.
 
-use bcbench_core::{BoundaryTreatment, Capabilities, Discretisation, Error, Setup};
+use bcbench_core::Capabilities;
 
 use crate::LrbpParams;
 
@@ -17,20 +17,12 @@ impl Lrbp {
     }
 }
 
-bcbench_core::validated_plugin!(Lrbp(LrbpParams) {
+bcbench_core::boundary_plugin!(Lrbp(LrbpParams) {
     name: "lrbp",
     summary: "local regular background particles closed by weak-form balances on Q2 cells",
     reference: "Sun et al., J. Mar. Sci. Eng. 11 (2023) 2183, Section 2",
+    // Neumann and Dirichlet pieces, curved pieces, concave corners (the balance regions
+    // are cut exactly, without assuming convexity) and perturbed particles.
+    capabilities: Capabilities::ALL,
+    discretise: |lrbp: &Self, setup| crate::closure::discretise(&lrbp.params, setup),
 });
-
-impl BoundaryTreatment for Lrbp {
-    /// Neumann and Dirichlet pieces, curved pieces, concave corners (the balance regions
-    /// are cut exactly, without assuming convexity) and perturbed particles.
-    fn capabilities(&self) -> Capabilities {
-        Capabilities::ALL
-    }
-
-    fn discretise(&self, setup: &Setup<'_>) -> Result<Discretisation, Error> {
-        crate::closure::discretise(&self.params, setup)
-    }
-}

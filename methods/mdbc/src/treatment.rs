@@ -1,6 +1,6 @@
 //! Boundary particles valued from their ghost nodes.
 
-use bcbench_core::{BoundaryTreatment, Capabilities, Discretisation, Error, Plugin, Setup};
+use bcbench_core::{Capabilities, Plugin};
 
 use crate::MdbcParams;
 use crate::interpolation::CorrectedSph;
@@ -13,28 +13,23 @@ pub struct Mdbc {
     params: MdbcParams,
 }
 
-bcbench_core::validated_plugin!(Mdbc(MdbcParams) {
+bcbench_core::boundary_plugin!(Mdbc(MdbcParams) {
     name: "mdbc",
     summary: "boundary particles valued by corrected SPH at mirrored ghost nodes, plus the Neumann datum",
     reference: "English, Dominguez, Vacondio et al., Comp. Part. Mech. 9 (2022) 1-15, doi:10.1007/s40571-021-00403-3",
-});
-
-impl BoundaryTreatment for Mdbc {
-    fn capabilities(&self) -> Capabilities {
-        // Concave corners are untested: the mirror rules and the dummy averages near a notch
-        // have not been measured, so they are not declared.
-        Capabilities::CONVEX
-    }
-
-    fn discretise(&self, setup: &Setup<'_>) -> Result<Discretisation, Error> {
-        let spec = MirrorSites {
-            treatment: Self::INFO.name,
-            class: "boundary",
-            sites: "boundary_particles",
-            support: self.params.support,
-            min_rcond: self.params.min_rcond,
-            plane: self.params.plane,
-        };
+    // Concave corners are untested: the mirror rules and the dummy averages near a notch
+    // have not been measured, so they are not declared.
+    capabilities: Capabilities::CONVEX,
+    discretise: |mdbc: &Self, setup| {
+        let p = &mdbc.params;
+        let spec = MirrorSites::new(
+            Self::INFO.name,
+            "boundary",
+            "boundary_particles",
+            p.support,
+            p.min_rcond,
+            p.plane,
+        );
         mirror_sites(setup, &spec, &CorrectedSph)
-    }
-}
+    },
+});

@@ -16,7 +16,6 @@
 
 #![deny(missing_docs)]
 
-
 pub mod fit;
 #[cfg(feature = "testing")]
 pub mod testing;
@@ -235,6 +234,28 @@ pub struct MirrorSites {
     pub min_rcond: f64,
     /// The inward shift of the Neumann reflection line, in units of `dr`.
     pub plane: f64,
+}
+
+impl MirrorSites {
+    /// The fields in their declared order: the names (`treatment`, `class`, `sites`), then
+    /// the interpolation's sizes (`support`, `min_rcond`, `plane`).
+    pub fn new(
+        treatment: &'static str,
+        class: &'static str,
+        sites: &'static str,
+        support: f64,
+        min_rcond: f64,
+        plane: f64,
+    ) -> Self {
+        Self {
+            treatment,
+            class,
+            sites,
+            support,
+            min_rcond,
+            plane,
+        }
+    }
 }
 
 /// The discretisation of a treatment that values every dummy site `x` by interpolation

@@ -14,6 +14,18 @@ pub fn mps() -> bcbench_mps::Mps {
     bcbench_mps::Mps::from_params(Default::default()).expect("default parameters")
 }
 
+/// The interior scheme an example names: `mps` or `ls`, with its default parameters.
+///
+/// # Panics
+/// On any other name, as an example may.
+pub fn scheme(name: &str) -> Box<dyn bcbench_core::InteriorScheme> {
+    match name {
+        "mps" => Box::new(mps()),
+        "ls" => Box::new(ls()),
+        other => panic!("unknown scheme {other}"),
+    }
+}
+
 /// The command line of an example past its `skip` leading words: the grids (plain numbers,
 /// `default` if none) and the [`bcbench_lrbp::LrbpParams`] built from `KEY=VALUE` words
 /// (JSON values, or strings).
