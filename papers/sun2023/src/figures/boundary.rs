@@ -7,7 +7,7 @@ use plotters::coord::Shift;
 use plotters::prelude::*;
 
 use super::{
-    Drawn, FONT, FigureError, FigureFile, Plot, colour, find, labelled_line, legend, render,
+    Drawn, FigureError, FigureFile, Plot, colour, find, frame, labelled_line, legend, mesh, render,
 };
 use crate::{LoggedRun, RunRecord, Status};
 
@@ -36,29 +36,19 @@ impl Panel {
         let (lo, hi) = values.fold((f64::MAX, f64::MIN), |a, v| (a.0.min(*v), a.1.max(*v)));
         let pad = 0.08 * (hi - lo).max(1e-12);
         let n = self.exact.len().max(1) as f64;
-        let mut chart = ChartBuilder::on(area)
-            .caption(&self.title, (FONT, 17).into_font())
-            .margin(10)
-            .x_label_area_size(40)
-            .y_label_area_size(60)
+        let mut chart = frame(area, &self.title, (17, 10), (40, 60))
             .build_cartesian_2d(0.0..n + 1.0, lo - pad..hi + pad)?;
-        chart
-            .configure_mesh()
-            .x_desc("boundary point (in arc-length order)")
-            .y_desc("pressure")
-            .x_label_formatter(&|v| format!("{v:.0}"))
-            .y_label_formatter(&|v| format!("{v:.3}"))
-            .label_style((FONT, 12).into_font())
-            .axis_desc_style((FONT, 14).into_font())
-            .light_line_style(RGBColor(235, 235, 235))
-            .draw()?;
+        let desc = ("boundary point (in arc-length order)", "pressure");
+        let ticks: (&dyn Fn(&f64) -> String, &dyn Fn(&f64) -> String) =
+            (&|v| format!("{v:.0}"), &|v| format!("{v:.3}"));
+        mesh(&mut chart, desc, ticks, (12, 14)).draw()?;
         let exact: Vec<(f64, f64)> = self
             .exact
             .iter()
             .enumerate()
             .map(|(i, v)| (i as f64 + 1.0, *v))
             .collect();
-        labelled_line(&mut chart, exact, BLACK, 2, "exact")?;
+        labelled_line(&mut chart, exact, (BLACK, 2, 0), "exact")?;
         let col = self.colour;
         chart
             .draw_series(
@@ -79,14 +69,17 @@ impl Plot for Boundary {
         (720 * self.cols as u32, 460 * rows + 40)
     }
 
+    fn title(&self) -> (&str, u32) {
+        (
+            "Fig. 10: pressure at the boundary points, numerical and exact",
+            21,
+        )
+    }
+
     fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Drawn
     where
         DB::ErrorType: 'static,
     {
-        let root = root.titled(
-            "Fig. 10: pressure at the boundary points, numerical and exact",
-            (FONT, 21).into_font(),
-        )?;
         let rows = self.panels.len().div_ceil(self.cols);
         for (panel, area) in self
             .panels

@@ -7,7 +7,8 @@ use plotters::coord::Shift;
 use plotters::prelude::*;
 
 use super::{
-    Drawn, FONT, FigureError, FigureFile, Plot, colour, labelled_line, legend, render, tick,
+    Drawn, FigureError, FigureFile, Plot, colour, extent, frame, labelled_line, legend, mesh,
+    render, sci, tick,
 };
 use crate::{LoggedRun, RunRecord, series};
 
@@ -33,35 +34,15 @@ impl Convergence {
             .flat_map(|c| c.points.iter().map(|p| (p.0, value(p))))
             .filter(|(h, e)| *h > 0.0 && *e > 0.0)
             .collect();
-        let (hmin, hmax) = all
-            .iter()
-            .fold((f64::MAX, f64::MIN), |a, p| (a.0.min(p.0), a.1.max(p.0)));
-        let (emin, emax) = all
-            .iter()
-            .fold((f64::MAX, f64::MIN), |a, p| (a.0.min(p.1), a.1.max(p.1)));
+        let ((hmin, hmax), (emin, emax)) = extent(all);
         let name = if linf { "L∞" } else { "L2" };
-        let mut chart = ChartBuilder::on(area)
-            .caption(
-                format!("relative {name} error against dr"),
-                (FONT, 20).into_font(),
-            )
-            .margin(12)
-            .x_label_area_size(45)
-            .y_label_area_size(70)
-            .build_cartesian_2d(
-                (hmin / 1.15..hmax * 1.15).log_scale(),
-                (emin / 3.0..emax * 3.0).log_scale(),
-            )?;
-        chart
-            .configure_mesh()
-            .x_desc("dr")
-            .y_desc(format!("{name} error (Eq. {})", if linf { 30 } else { 29 }))
-            .x_label_formatter(&tick)
-            .y_label_formatter(&|v| format!("{v:.0e}"))
-            .label_style((FONT, 14).into_font())
-            .axis_desc_style((FONT, 15).into_font())
-            .light_line_style(RGBColor(235, 235, 235))
-            .draw()?;
+        let caption = format!("relative {name} error against dr");
+        let mut chart = frame(area, &caption, (20, 12), (45, 70)).build_cartesian_2d(
+            (hmin / 1.15..hmax * 1.15).log_scale(),
+            (emin / 3.0..emax * 3.0).log_scale(),
+        )?;
+        let y_desc = format!("{name} error (Eq. {})", if linf { 30 } else { 29 });
+        mesh(&mut chart, ("dr", &y_desc), (&tick, &sci), (14, 15)).draw()?;
         // Reference slopes through the geometric middle of the error range at the coarsest dr.
         let mid = (emin * emax).sqrt();
         for (order, dash, what) in [(1.0, 10, "dashed"), (2.0, 4, "dotted")] {
@@ -82,8 +63,7 @@ impl Convergence {
                 .map(|p| (p.0, value(p)))
                 .filter(|(h, e)| *h > 0.0 && *e > 0.0)
                 .collect();
-            labelled_line(&mut chart, pts.clone(), col, 2, c.label.clone())?;
-            chart.draw_series(pts.iter().map(|p| Circle::new(*p, 4, col.filled())))?;
+            labelled_line(&mut chart, pts, (col, 2, 4), c.label.clone())?;
         }
         legend(&mut chart, SeriesLabelPosition::LowerRight, 0.9, 13)
     }
@@ -94,14 +74,17 @@ impl Plot for Convergence {
         (1400, 650)
     }
 
+    fn title(&self) -> (&str, u32) {
+        (
+            "Fig. 5: convergence on the Neumann box, regular particles",
+            24,
+        )
+    }
+
     fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Drawn
     where
         DB::ErrorType: 'static,
     {
-        let root = root.titled(
-            "Fig. 5: convergence on the Neumann box, regular particles",
-            (FONT, 24).into_font(),
-        )?;
         let panels = root.split_evenly((1, 2));
         self.panel(&panels[0], false)?;
         self.panel(&panels[1], true)

@@ -7,7 +7,9 @@ use std::path::Path;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
-use super::{Drawn, FONT, FigureError, FigureFile, Plot, colour, render, tick};
+use super::{
+    Drawn, FONT, FigureError, FigureFile, Plot, colour, extent, frame, mesh, render, sci, tick,
+};
 use crate::{RunRecord, Status};
 
 /// One measured point: treatment index, shape index, cost in seconds, L2 error.
@@ -27,34 +29,14 @@ impl Cost {
         DB::ErrorType: 'static,
     {
         let pts = &self.points[i];
-        let (xmin, xmax) = pts
-            .iter()
-            .fold((f64::MAX, f64::MIN), |a, p| (a.0.min(p.2), a.1.max(p.2)));
-        let (ymin, ymax) = pts
-            .iter()
-            .fold((f64::MAX, f64::MIN), |a, p| (a.0.min(p.3), a.1.max(p.3)));
-        let mut chart = ChartBuilder::on(area)
-            .caption(
-                format!("interior scheme `{}`", self.interiors[i]),
-                (FONT, 18).into_font(),
-            )
-            .margin(10)
-            .x_label_area_size(40)
-            .y_label_area_size(65)
-            .build_cartesian_2d(
-                (xmin / 1.5..xmax * 1.5).log_scale(),
-                (ymin / 2.0..ymax * 2.0).log_scale(),
-            )?;
-        chart
-            .configure_mesh()
-            .x_desc("setup + solve time (s)")
-            .y_desc("fluid L2 error (Eq. 29)")
-            .x_label_formatter(&tick)
-            .y_label_formatter(&|v| format!("{v:.0e}"))
-            .label_style((FONT, 13).into_font())
-            .axis_desc_style((FONT, 14).into_font())
-            .light_line_style(RGBColor(235, 235, 235))
-            .draw()?;
+        let ((xmin, xmax), (ymin, ymax)) = extent(pts.iter().map(|p| (p.2, p.3)));
+        let caption = format!("interior scheme `{}`", self.interiors[i]);
+        let mut chart = frame(area, &caption, (18, 10), (40, 65)).build_cartesian_2d(
+            (xmin / 1.5..xmax * 1.5).log_scale(),
+            (ymin / 2.0..ymax * 2.0).log_scale(),
+        )?;
+        let desc = ("setup + solve time (s)", "fluid L2 error (Eq. 29)");
+        mesh(&mut chart, desc, (&tick, &sci), (13, 14)).draw()?;
         // One series per marker (shape) and colour (treatment).
         for &(b, k, x, y) in pts {
             let (c, col) = ((x, y), colour::series(b));
@@ -104,14 +86,17 @@ impl Plot for Cost {
         (1400, 1000)
     }
 
+    fn title(&self) -> (&str, u32) {
+        (
+            "Which wall treatment? Error against cost at the finest grid, regular particles",
+            22,
+        )
+    }
+
     fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Drawn
     where
         DB::ErrorType: 'static,
     {
-        let root = root.titled(
-            "Which wall treatment? Error against cost at the finest grid, regular particles",
-            (FONT, 22).into_font(),
-        )?;
         let (legend, body) = root.split_vertically(40);
         self.legend(&legend)?;
         let cols = 2;

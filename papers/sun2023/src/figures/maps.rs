@@ -308,11 +308,14 @@ impl<P: Panel> Plot for Grid<P> {
         (self.cell.0 * self.cols as u32, self.cell.1 * rows + 40)
     }
 
+    fn title(&self) -> (&str, u32) {
+        (self.title.as_str(), 21)
+    }
+
     fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Drawn
     where
         DB::ErrorType: 'static,
     {
-        let root = root.titled(&self.title, (FONT, 21).into_font())?;
         let rows = self.panels.len().div_ceil(self.cols);
         let areas = root.split_evenly((rows, self.cols));
         for (panel, area) in self.panels.iter().zip(&areas) {

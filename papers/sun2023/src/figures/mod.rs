@@ -22,7 +22,9 @@
 use std::path::{Path, PathBuf};
 use std::sync::OnceLock;
 
+use plotters::chart::MeshStyle;
 use plotters::coord::Shift;
+use plotters::coord::ranged1d::ValueFormatter;
 use plotters::prelude::*;
 
 use crate::LoggedRun;
@@ -73,7 +75,9 @@ pub(crate) type Drawn = Result<(), Box<dyn std::error::Error>>;
 pub(crate) trait Plot {
     /// Size in pixels.
     fn size(&self) -> (u32, u32);
-    /// Draws the figure on `root` (already filled white).
+    /// The title drawn above the figure, and its font size.
+    fn title(&self) -> (&str, u32);
+    /// Draws the figure on `root` (already filled white, below the title).
     fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Drawn
     where
         DB::ErrorType: 'static;
@@ -103,13 +107,73 @@ where
     Ok(())
 }
 
-/// Draws a line through `points` in `colour` at `width`, with a legend entry `label` (a line of
-/// width 2).
+/// A chart on `area` with `caption` in [`FONT`] at `caption_size`, a margin of `margin` pixels
+/// and label areas of `label_areas` (x, y) pixels; the caller builds its coordinates.
+pub(crate) fn frame<'a, 'b, DB: DrawingBackend>(
+    area: &'a DrawingArea<DB, Shift>,
+    caption: &str,
+    (caption_size, margin): (u32, u32),
+    (x_area, y_area): (u32, u32),
+) -> ChartBuilder<'a, 'b, DB> {
+    let mut builder = ChartBuilder::on(area);
+    builder
+        .caption(caption, (FONT, caption_size).into_font())
+        .margin(margin)
+        .x_label_area_size(x_area)
+        .y_label_area_size(y_area);
+    builder
+}
+
+/// The mesh of `chart`: axis descriptions `desc` (x, y; an empty one is left out), tick
+/// formats `ticks` (x, y), tick labels and descriptions in [`FONT`] at `sizes`, light grey
+/// minor lines. The caller may add to it before drawing.
+pub(crate) fn mesh<'a, 'b, DB, X, Y>(
+    chart: &'b mut ChartContext<'a, DB, Cartesian2d<X, Y>>,
+    desc: (&str, &str),
+    ticks: (&'b dyn Fn(&f64) -> String, &'b dyn Fn(&f64) -> String),
+    (label_size, desc_size): (u32, u32),
+) -> MeshStyle<'a, 'b, X, Y, DB>
+where
+    DB: DrawingBackend,
+    X: Ranged<ValueType = f64> + ValueFormatter<f64>,
+    Y: Ranged<ValueType = f64> + ValueFormatter<f64>,
+{
+    let mut style = chart.configure_mesh();
+    if !desc.0.is_empty() {
+        style.x_desc(desc.0);
+    }
+    if !desc.1.is_empty() {
+        style.y_desc(desc.1);
+    }
+    style
+        .x_label_formatter(ticks.0)
+        .y_label_formatter(ticks.1)
+        .label_style((FONT, label_size).into_font())
+        .axis_desc_style((FONT, desc_size).into_font())
+        .light_line_style(RGBColor(235, 235, 235));
+    style
+}
+
+/// The smallest and largest x and y of `points`: `((xmin, xmax), (ymin, ymax))`.
+pub(crate) fn extent(points: impl IntoIterator<Item = (f64, f64)>) -> ((f64, f64), (f64, f64)) {
+    points
+        .into_iter()
+        .fold(((f64::MAX, f64::MIN), (f64::MAX, f64::MIN)), |(x, y), p| {
+            ((x.0.min(p.0), x.1.max(p.0)), (y.0.min(p.1), y.1.max(p.1)))
+        })
+}
+
+/// A tick label in scientific notation with no digit after the point, for log axes.
+pub(crate) fn sci(v: &f64) -> String {
+    format!("{v:.0e}")
+}
+
+/// Draws a line through `points` in `colour` at `width` with a filled circle of `radius` on
+/// each point (none for 0), and a legend entry `label` (a line of width 2).
 pub(crate) fn labelled_line<'a, DB, CT>(
     chart: &mut ChartContext<'a, DB, CT>,
     points: Vec<(f64, f64)>,
-    colour: RGBColor,
-    width: u32,
+    (colour, width, radius): (RGBColor, u32, u32),
     label: impl Into<String>,
 ) -> Drawn
 where
@@ -118,9 +182,16 @@ where
     CT: plotters::coord::CoordTranslate<From = (f64, f64)>,
 {
     chart
-        .draw_series(LineSeries::new(points, colour.stroke_width(width)))?
+        .draw_series(LineSeries::new(points.clone(), colour.stroke_width(width)))?
         .label(label)
         .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], colour.stroke_width(2)));
+    if radius > 0 {
+        chart.draw_series(
+            points
+                .iter()
+                .map(|p| Circle::new(*p, radius, colour.filled())),
+        )?;
+    }
     Ok(())
 }
 
@@ -134,7 +205,8 @@ where
 {
     let drawn: Drawn = (|| {
         root.fill(&WHITE)?;
-        plot.draw(root)?;
+        let (title, size) = plot.title();
+        plot.draw(&root.titled(title, (FONT, size).into_font())?)?;
         root.present()?;
         Ok(())
     })();

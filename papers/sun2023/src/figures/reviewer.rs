@@ -9,7 +9,7 @@ use plotters::coord::Shift;
 use plotters::coord::ranged1d::ValueFormatter;
 use plotters::prelude::*;
 
-use super::{Drawn, FONT, FigureError, FigureFile, Plot, colour, render, tick};
+use super::{Drawn, FONT, FigureError, FigureFile, Plot, colour, frame, mesh, render, sci, tick};
 
 /// A point `(x, y)` with an optional band `(lo, hi)`.
 pub type BandPoint = (f64, f64, Option<(f64, f64)>);
@@ -86,12 +86,7 @@ impl Panel {
         ) else {
             return Ok(());
         };
-        let mut builder = ChartBuilder::on(area);
-        let chart = builder
-            .caption(self.title.clone(), (FONT, 18).into_font())
-            .margin(12)
-            .x_label_area_size(45)
-            .y_label_area_size(70);
+        let mut chart = frame(area, &self.title, (18, 12), (45, 70));
         // The four axis combinations are four coordinate types.
         match (self.axes[0].1, self.axes[1].1) {
             (true, true) => {
@@ -121,23 +116,9 @@ impl Panel {
         X: Ranged<ValueType = f64> + ValueFormatter<f64>,
         Y: Ranged<ValueType = f64> + ValueFormatter<f64>,
     {
-        let y_fmt = |v: &f64| {
-            if self.axes[1].1 {
-                format!("{v:.0e}")
-            } else {
-                tick(v)
-            }
-        };
-        chart
-            .configure_mesh()
-            .x_desc(self.axes[0].0.clone())
-            .y_desc(self.axes[1].0.clone())
-            .x_label_formatter(&tick)
-            .y_label_formatter(&y_fmt)
-            .label_style((FONT, 13).into_font())
-            .axis_desc_style((FONT, 14).into_font())
-            .light_line_style(RGBColor(235, 235, 235))
-            .draw()?;
+        let y_fmt = |v: &f64| if self.axes[1].1 { sci(v) } else { tick(v) };
+        let desc = (self.axes[0].0.as_str(), self.axes[1].0.as_str());
+        mesh(chart, desc, (&tick, &y_fmt), (13, 14)).draw()?;
         let (x_lo, x_hi) = (chart.x_range().start, chart.x_range().end);
         for (k, (value, label)) in self.levels.iter().enumerate() {
             let grey = RGBColor(90 + 50 * k as u8 % 150, 90, 90);
@@ -191,11 +172,14 @@ impl Plot for Lines {
         (560 * self.panels.len().max(1) as u32 + 40, 560)
     }
 
+    fn title(&self) -> (&str, u32) {
+        (self.title.as_str(), 22)
+    }
+
     fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Drawn
     where
         DB::ErrorType: 'static,
     {
-        let root = root.titled(&self.title, (FONT, 22).into_font())?;
         let areas = root.split_evenly((1, self.panels.len().max(1)));
         for (panel, area) in self.panels.iter().zip(&areas) {
             panel.draw_on(area)?;

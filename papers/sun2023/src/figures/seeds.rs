@@ -7,7 +7,9 @@ use std::path::Path;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
-use super::{Drawn, FONT, FigureError, FigureFile, Plot, colour, labelled_line, legend, render};
+use super::{
+    Drawn, FigureError, FigureFile, Plot, colour, frame, labelled_line, legend, mesh, render, sci,
+};
 use crate::stats::describe;
 use crate::tables::{PaperMethod, Reference};
 use crate::{LoggedRun, Status};
@@ -19,6 +21,9 @@ struct Method {
     /// The paper's (low, high, mean), where Section 3.2 gives them.
     paper: Option<(f64, f64, f64)>,
 }
+
+/// The description of every error axis.
+const L2: &str = "L2 error (Eq. 29)";
 
 struct Seeds {
     methods: Vec<Method>,
@@ -53,30 +58,16 @@ impl Seeds {
             .collect();
         let lo = seeds.iter().min().copied().unwrap_or(0) as f64;
         let hi = seeds.iter().max().copied().unwrap_or(1) as f64;
-        let mut chart = ChartBuilder::on(area)
-            .caption("(a) L2 error of each layout", (FONT, 20).into_font())
-            .margin(12)
-            .x_label_area_size(45)
-            .y_label_area_size(70)
+        let mut chart = frame(area, "(a) L2 error of each layout", (20, 12), (45, 70))
             .build_cartesian_2d(
                 lo - 1.0..hi + 1.0,
                 log_range(self.all_values(), 0.8).log_scale(),
             )?;
-        chart
-            .configure_mesh()
-            .x_desc("seed")
-            .y_desc("L2 error (Eq. 29)")
-            .y_label_formatter(&|v| format!("{v:.0e}"))
-            .x_label_formatter(&|v| format!("{v:.0}"))
-            .label_style((FONT, 14).into_font())
-            .axis_desc_style((FONT, 15).into_font())
-            .light_line_style(RGBColor(235, 235, 235))
-            .draw()?;
+        let whole = |v: &f64| format!("{v:.0}");
+        mesh(&mut chart, ("seed", L2), (&whole, &sci), (14, 15)).draw()?;
         for (i, m) in self.methods.iter().enumerate() {
-            let col = colour::series(i);
             let pts: Vec<(f64, f64)> = m.errors.iter().map(|e| (e.0 as f64, e.1)).collect();
-            labelled_line(&mut chart, pts.clone(), col, 1, m.label.clone())?;
-            chart.draw_series(pts.iter().map(|p| Circle::new(*p, 3, col.filled())))?;
+            labelled_line(&mut chart, pts, (colour::series(i), 1, 3), m.label.clone())?;
         }
         legend(&mut chart, SeriesLabelPosition::UpperRight, 0.9, 13)
     }
@@ -87,32 +78,20 @@ impl Seeds {
     {
         let m = self.methods.len() as f64;
         let labels: Vec<String> = self.methods.iter().map(|m| m.label.clone()).collect();
-        let mut chart = ChartBuilder::on(area)
-            .caption(
-                "(b) distribution over the layouts; hatched: the paper",
-                (FONT, 20).into_font(),
-            )
-            .margin(12)
-            .x_label_area_size(45)
-            .y_label_area_size(70)
+        let caption = "(b) distribution over the layouts; hatched: the paper";
+        let mut chart = frame(area, caption, (20, 12), (45, 70))
             .build_cartesian_2d(-0.6..m - 0.4, log_range(self.all_values(), 0.0).log_scale())?;
-        chart
-            .configure_mesh()
+        let method = |v: &f64| {
+            let k = v.round();
+            if (v - k).abs() < 1e-6 && k >= 0.0 {
+                labels.get(k as usize).cloned().unwrap_or_default()
+            } else {
+                String::new()
+            }
+        };
+        mesh(&mut chart, ("", L2), (&method, &sci), (13, 15))
             .disable_x_mesh()
             .x_labels(self.methods.len() * 2 + 1)
-            .x_label_formatter(&|v| {
-                let k = v.round();
-                if (v - k).abs() < 1e-6 && k >= 0.0 {
-                    labels.get(k as usize).cloned().unwrap_or_default()
-                } else {
-                    String::new()
-                }
-            })
-            .y_desc("L2 error (Eq. 29)")
-            .y_label_formatter(&|v| format!("{v:.0e}"))
-            .label_style((FONT, 13).into_font())
-            .axis_desc_style((FONT, 15).into_font())
-            .light_line_style(RGBColor(235, 235, 235))
             .draw()?;
         for (i, method) in self.methods.iter().enumerate() {
             let x = i as f64;
@@ -168,15 +147,18 @@ impl Plot for Seeds {
         (1500, 650)
     }
 
+    fn title(&self) -> (&str, u32) {
+        (
+            "Fig. 7: L2 errors over the perturbed layouts (box: quartiles, bar: median, ×: mean, \
+             whiskers: min and max)",
+            20,
+        )
+    }
+
     fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Drawn
     where
         DB::ErrorType: 'static,
     {
-        let root = root.titled(
-            "Fig. 7: L2 errors over the perturbed layouts (box: quartiles, bar: median, ×: mean, \
-             whiskers: min and max)",
-            (FONT, 20).into_font(),
-        )?;
         let (left, right) = root.split_horizontally(700);
         self.per_seed(&left)?;
         self.boxes(&right)

@@ -20,7 +20,7 @@ use plotters::coord::Shift;
 use plotters::prelude::*;
 
 use super::ReportError;
-use crate::figures::{Drawn, FONT, FigureFile, Plot, render, tick};
+use crate::figures::{Drawn, FigureFile, Plot, extent, frame, legend, mesh, render, sci, tick};
 use crate::tables::{Table, TableFiles};
 use crate::{RunRecord, Status};
 use bcbench_core::global_order;
@@ -414,31 +414,13 @@ impl Panels {
         if pts.is_empty() {
             return Ok(());
         }
-        let (hmin, hmax) = pts
-            .iter()
-            .fold((f64::MAX, f64::MIN), |a, p| (a.0.min(p.0), a.1.max(p.0)));
-        let (emin, emax) = pts
-            .iter()
-            .fold((f64::MAX, f64::MIN), |a, p| (a.0.min(p.1), a.1.max(p.1)));
-        let mut chart = ChartBuilder::on(area)
-            .caption(title.as_str(), (FONT, 16).into_font())
-            .margin(8)
-            .x_label_area_size(35)
-            .y_label_area_size(60)
-            .build_cartesian_2d(
-                (hmin / 1.15..hmax * 1.15).log_scale(),
-                (emin / 2.0..emax * 2.0).log_scale(),
-            )?;
-        chart
-            .configure_mesh()
-            .x_desc("dr")
-            .y_desc("relative L2 error")
-            .x_label_formatter(&tick)
-            .y_label_formatter(&|v| format!("{v:.0e}"))
-            .label_style((FONT, 12).into_font())
-            .axis_desc_style((FONT, 13).into_font())
-            .light_line_style(RGBColor(235, 235, 235))
-            .draw()?;
+        let ((hmin, hmax), (emin, emax)) = extent(pts);
+        let mut chart = frame(area, title, (16, 8), (35, 60)).build_cartesian_2d(
+            (hmin / 1.15..hmax * 1.15).log_scale(),
+            (emin / 2.0..emax * 2.0).log_scale(),
+        )?;
+        let desc = ("dr", "relative L2 error");
+        mesh(&mut chart, desc, (&tick, &sci), (12, 13)).draw()?;
         for (c, p) in self.scatter.get(k).into_iter().flatten() {
             let col = crate::figures::series_colour(*c).mix(0.5);
             chart.draw_series(p.iter().map(|q| Circle::new(*q, 2, col.filled())))?;
@@ -468,13 +450,7 @@ impl Panels {
             chart.draw_series(pts.iter().map(|q| Circle::new(*q, 3, col.filled())))?;
         }
         if !curves.is_empty() {
-            chart
-                .configure_series_labels()
-                .position(SeriesLabelPosition::LowerRight)
-                .background_style(WHITE.mix(0.9))
-                .border_style(BLACK)
-                .label_font((FONT, 11).into_font())
-                .draw()?;
+            legend(&mut chart, SeriesLabelPosition::LowerRight, 0.9, 11)?;
         }
         Ok(())
     }
@@ -485,11 +461,14 @@ impl Plot for Panels {
         (430 * self.grid.1 as u32, 400 * self.grid.0 as u32 + 40)
     }
 
+    fn title(&self) -> (&str, u32) {
+        (self.title.as_str(), 22)
+    }
+
     fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Drawn
     where
         DB::ErrorType: 'static,
     {
-        let root = root.titled(&self.title, (FONT, 22).into_font())?;
         let areas = root.split_evenly(self.grid);
         for (k, area) in areas.iter().enumerate().take(self.panels.len()) {
             self.panel(area, k)?;

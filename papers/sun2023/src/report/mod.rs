@@ -38,8 +38,8 @@ mod shapes;
 mod treatments;
 
 pub use findings::{ERROR_TOLERANCE, ORDER_TOLERANCE};
-pub use treatments::STUDIES;
 pub use reviewer::{REVIEWER_EXPERIMENTS, Reviewer};
+pub use treatments::STUDIES;
 
 /// The experiments of the paper, in its order: Section 3.1, 3.2, 3.3.
 const PAPER_EXPERIMENTS: [&str; 3] = ["convergence", "irregular", "shapes"];
