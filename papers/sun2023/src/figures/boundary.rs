@@ -7,7 +7,8 @@ use plotters::coord::Shift;
 use plotters::prelude::*;
 
 use super::{
-    Drawn, FigureError, FigureFile, Plot, colour, find, frame, labelled_line, legend, mesh, render,
+    Drawn, FigureError, FigureFile, Plot, TickFormat, colour, find, frame, labelled_line, legend,
+    mesh, render,
 };
 use crate::{LoggedRun, RunRecord, Status};
 
@@ -39,7 +40,7 @@ impl Panel {
         let mut chart = frame(area, &self.title, (17, 10), (40, 60))
             .build_cartesian_2d(0.0..n + 1.0, lo - pad..hi + pad)?;
         let desc = ("boundary point (in arc-length order)", "pressure");
-        let ticks: (&dyn Fn(&f64) -> String, &dyn Fn(&f64) -> String) =
+        let ticks: (TickFormat<'_>, TickFormat<'_>) =
             (&|v| format!("{v:.0}"), &|v| format!("{v:.3}"));
         mesh(&mut chart, desc, ticks, (12, 14)).draw()?;
         let exact: Vec<(f64, f64)> = self

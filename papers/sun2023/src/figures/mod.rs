@@ -124,13 +124,16 @@ pub(crate) fn frame<'a, 'b, DB: DrawingBackend>(
     builder
 }
 
+/// A tick-label format: the text of a tick at a value.
+pub(crate) type TickFormat<'b> = &'b dyn Fn(&f64) -> String;
+
 /// The mesh of `chart`: axis descriptions `desc` (x, y; an empty one is left out), tick
 /// formats `ticks` (x, y), tick labels and descriptions in [`FONT`] at `sizes`, light grey
 /// minor lines. The caller may add to it before drawing.
 pub(crate) fn mesh<'a, 'b, DB, X, Y>(
     chart: &'b mut ChartContext<'a, DB, Cartesian2d<X, Y>>,
     desc: (&str, &str),
-    ticks: (&'b dyn Fn(&f64) -> String, &'b dyn Fn(&f64) -> String),
+    ticks: (TickFormat<'b>, TickFormat<'b>),
     (label_size, desc_size): (u32, u32),
 ) -> MeshStyle<'a, 'b, X, Y, DB>
 where
