@@ -121,8 +121,15 @@ fn shifted_lattices_are_recorded_and_solved() {
     );
     let runs = run_cases(&manifest(&text, &reg).cases(), &reg, &RunOptions::default());
     for (r, _) in &runs {
-        assert_eq!(r.status, Status::Ok, "{}: {}", r.label, r.message);
         assert_eq!((r.offset_x, r.offset_y), (0.3, 0.6));
+        if r.boundary == "mirror" {
+            // Cell-centred and shifted by 0.3 dr: the first column sits 1.3 dr from the left
+            // wall, too deep for its images to enter any support.
+            assert_eq!(r.status, Status::Skipped, "{}", r.label);
+            assert!(r.message.contains("first row"), "{}", r.message);
+            continue;
+        }
+        assert_eq!(r.status, Status::Ok, "{}: {}", r.label, r.message);
         let l2 = r.l2.unwrap();
         assert!(l2.is_finite() && l2 < 2.0, "{}: L2 {l2}", r.label);
     }

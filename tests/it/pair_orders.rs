@@ -8,8 +8,9 @@
 //! quadratics with every registered scheme (its patch test), and `exact` leaves every scheme
 //! its full lattice support with exact wall values, so their pairs must reach 1.8. A
 //! pair may instead decline a shape, with the reason the treatment gives (its declared
-//! capabilities), or be a known limitation listed below and explained in the plugin's README;
-//! a known limitation that reaches the band fails this test, so that it is revisited.
+//! capabilities or what it measures on the case), as listed below and explained in the
+//! plugin's README; a listed decline that no longer happens fails this test, so that the list
+//! is revisited.
 
 use std::collections::BTreeMap;
 use std::path::Path;
@@ -21,19 +22,22 @@ use crate::common::registry;
 /// The shapes of the done-when: the paper's box, triangle and quarter disc.
 const SHAPES: [&str; 3] = ["box", "triangle", "quarter-disc"];
 
-/// Pairs that decline a shape through their declared capabilities (boundary, shape).
-const DECLINED: [(&str, &str); 1] = [
+/// Pairs that decline a shape (boundary, interiors, shape; no interiors: with every one), with
+/// the reason the treatment gives.
+const DECLINED: [(&str, &[&str], &str); 2] = [
     // `example-ghost` copies the particle's value (dp/dn = 0 only); the arc's data are not zero.
-    ("example-ghost", "quarter-disc"),
+    ("example-ghost", &[], "quarter-disc"),
+    // The images across the arc lie off the lattice, where the distance-only weights of MPS
+    // and SPH are not first-order consistent (methods/mirror/README.md, "Declined cases").
+    ("mirror", &["mps", "sph"], "quarter-disc"),
 ];
 
-/// Known limitations (boundary, interior, shape), each explained in the plugin's README.
-const LIMITED: [(&str, &str, &str); 2] = [
-    // methods/mirror/README.md, "Known limitations": the empty wall row carries no flux with a
-    // positive distance-only weight, and the arc's Neumann data are not zero.
-    ("mirror", "mps", "quarter-disc"),
-    ("mirror", "sph", "quarter-disc"),
-];
+/// Whether (boundary, interior, shape) is listed in [`DECLINED`].
+fn declined(boundary: &str, interior: &str, shape: &str) -> bool {
+    DECLINED
+        .iter()
+        .any(|&(b, i, s)| b == boundary && s == shape && (i.is_empty() || i.contains(&interior)))
+}
 
 #[test]
 fn every_pair_converges_on_the_three_shapes_or_declines_with_a_reason() {
@@ -84,8 +88,7 @@ fn every_pair_converges_on_the_three_shapes_or_declines_with_a_reason() {
     }
     let mut report = Vec::new();
     for ((b, i, shape), (status, order, message)) in &found {
-        let declined = DECLINED.contains(&(b.as_str(), shape.as_str()));
-        let limited = LIMITED.contains(&(b.as_str(), i.as_str(), shape.as_str()));
+        let declined = declined(b, i, shape);
         match status {
             Status::Skipped => {
                 assert!(declined, "{b}/{i} declines {shape} unexpectedly: {message}");
@@ -103,17 +106,10 @@ fn every_pair_converges_on_the_three_shapes_or_declines_with_a_reason() {
                 } else {
                     0.8
                 };
-                if limited {
-                    assert!(
-                        order < 0.8,
-                        "{b}/{i} on {shape}: order {order:.2} reaches 0.8; revisit the known limitation"
-                    );
-                } else {
-                    assert!(
-                        order >= band,
-                        "{b}/{i} on {shape}: global L2 order {order:.2} below {band}"
-                    );
-                }
+                assert!(
+                    order >= band,
+                    "{b}/{i} on {shape}: global L2 order {order:.2} below {band}"
+                );
                 report.push(format!("{b}/{i} {shape}: order {order:.2}"));
             }
         }

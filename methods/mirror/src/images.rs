@@ -73,6 +73,22 @@ pub(crate) struct Images {
     pub imaged_particles: usize,
     /// Fluid particles with wall images across two or more pieces.
     pub multi_wall_particles: usize,
+    /// For every wall image, in the order of `ghosts`: the piece it is reflected across, its
+    /// foot on that piece and the fluid particle it images.
+    pub feet: Vec<Foot>,
+}
+
+/// Where a wall image comes from.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Foot {
+    /// The piece it is reflected across.
+    pub piece: usize,
+    /// The foot of the particle on that piece.
+    pub position: Vec2,
+    /// The imaged fluid particle.
+    pub particle: usize,
+    /// The image, an index into `ghosts`.
+    pub ghost: usize,
 }
 
 impl Images {
@@ -191,6 +207,12 @@ pub(crate) fn mirror_images(
                 continue;
             };
             faced.push(k);
+            out.feet.push(Foot {
+                piece: k,
+                position: r.foot,
+                particle: i,
+                ghost: out.ghosts.len(),
+            });
             let value = wall_value(problem, problem.condition(k), i, r.foot, r.normal, r.depth);
             out.ghosts.push(Ghost {
                 position: r.image,

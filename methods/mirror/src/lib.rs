@@ -9,12 +9,14 @@
 //!
 //! - [`Mirror`]: the registered treatment `"mirror"`, configured by [`MirrorParams`];
 //! - the geometry of reflections lives in `reflection`, the image values in `images`, the
-//!   wall read-back in `probes`.
+//!   wall read-back in `probes`, and the test that declines an interior scheme which cannot
+//!   use off-lattice images (MPS or SPH next to an arc) in `consistency`.
 #![deny(missing_docs)]
 
 pub use params::MirrorParams;
 pub use treatment::Mirror;
 
+mod consistency;
 mod images;
 mod params;
 mod probes;

@@ -3,6 +3,7 @@
 use bcbench_core::{BoundaryTreatment, Capabilities, Discretisation, Error, Plugin, Setup};
 
 use crate::MirrorParams;
+use crate::consistency;
 use crate::images::mirror_images;
 use crate::probes::wall_probes;
 
@@ -44,6 +45,7 @@ impl BoundaryTreatment for Mirror {
 
     fn discretise(&self, setup: &Setup<'_>) -> Result<Discretisation, Error> {
         let images = mirror_images(setup, self.params.reach, Self::INFO.name)?;
+        consistency::check(setup, &images, Self::INFO.name)?;
         let vertex = images.vertex_images();
         let diagnostics = vec![
             (

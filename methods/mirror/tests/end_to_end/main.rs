@@ -2,5 +2,6 @@
 
 mod consistency;
 mod convergence;
+mod declines;
 mod natural_layout;
 mod support;
