@@ -7,8 +7,8 @@ use std::io::Write;
 use std::path::PathBuf;
 
 use bcbench_harness::{
-    Error, LogError, Manifest, OutputError, Pair, ReportFormat, RunOptions, RunRecord, Shard,
-    Store, check_command, diagnostics, input_error, inspect, progress_bar, prune_cache,
+    Error, LogError, Manifest, OutputError, Pair, PluginKind, ReportFormat, RunOptions, RunRecord,
+    Shard, Store, check_command, diagnostics, input_error, inspect, progress_bar, prune_cache,
     run_experiment_with, run_shard, summary, verify_log_in_set, with_threads,
 };
 use bcbench_sun2023::ReproduceOptions;
@@ -104,7 +104,8 @@ pub enum Command {
         /// The log.
         file: PathBuf,
     },
-    /// List the registered plugins: kind, name, summary.
+    /// List the registered plugins: kind, name, summary (and, for a boundary treatment, the
+    /// lattice layout it declares natural).
     Methods,
     /// Manage the result cache.
     Cache {
@@ -205,7 +206,12 @@ pub fn execute(cli: &Cli, out: &mut dyn Write) -> Result<(), Error> {
         }
         Command::Methods => {
             for (kind, info) in registry.plugins() {
-                writeln!(out, "{kind:<9} {:<10} {}", info.name, info.summary)?;
+                write!(out, "{kind:<9} {:<10} {}", info.name, info.summary)?;
+                if kind == PluginKind::Boundary {
+                    let layout = registry.natural_layout(info.name);
+                    write!(out, " [natural layout: {}]", layout.as_str())?;
+                }
+                writeln!(out)?;
             }
             Ok(())
         }
@@ -220,9 +226,7 @@ pub fn execute(cli: &Cli, out: &mut dyn Write) -> Result<(), Error> {
             };
             bcbench_sun2023::reproduce(&options, &registry, out)
         }
-        Command::Report { dirs } => {
-            bcbench_sun2023::report(&dirs.options(true), registry.code_version(), out)
-        }
+        Command::Report { dirs } => bcbench_sun2023::report(&dirs.options(true), &registry, out),
         Command::Inspect { file } => {
             verify_log_in_set(file)?;
             let text = inspect(file).map_err(|e| match e {

@@ -245,6 +245,15 @@ impl Registry {
         &self.code_version
     }
 
+    /// The lattice layout the boundary treatment `boundary` declares as natural
+    /// ([`bcbench_core::Capabilities::natural_layout`]); the default layout when it is not
+    /// registered or not buildable with default parameters (a run then reports why).
+    pub fn natural_layout(&self, boundary: &str) -> bcbench_core::Layout {
+        self.build_boundary(boundary, &toml::Table::new())
+            .map(|b| b.plugin.capabilities().natural_layout)
+            .unwrap_or_default()
+    }
+
     /// Registers a boundary treatment under `P::INFO.name`.
     pub fn add_boundary<P: BoundaryPlugin>(&mut self) -> Result<(), RegistryError> {
         self.add_boundary_with::<P>(&[])

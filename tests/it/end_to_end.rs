@@ -206,6 +206,13 @@ fn cli_run_writes_the_default_tables_and_prints_the_summary() {
             .any(|l| l.starts_with("boundary") && l.contains("vpm")),
         "{text}"
     );
+    // Every boundary treatment shows the layout it declares natural.
+    assert!(
+        text.lines()
+            .any(|l| l.starts_with("boundary mirror")
+                && l.ends_with("[natural layout: cell-centred]")),
+        "{text}"
+    );
     assert!(
         text.lines()
             .any(|l| l.starts_with("interior") && l.contains("mps")),

@@ -1,5 +1,5 @@
-//! Every boundary × interior pair on the paper's three shapes: the global L2 order of the
-//! Taylor–Green pressure under its exact Neumann data, n = 21, 41, 81
+//! Every boundary × interior pair on the paper's three shapes, on both lattice layouts: the
+//! global L2 order of the Taylor–Green pressure under its exact Neumann data, n = 21, 41, 81
 //! (`experiments/treatments.toml`, regular particles).
 //!
 //! The band comes from the order of the treatments: the first-order ones (`adami`, `ghost`,
@@ -15,6 +15,7 @@
 use std::collections::BTreeMap;
 use std::path::Path;
 
+use bcbench_core::Layout;
 use bcbench_harness::{Manifest, Pair, RunOptions, Status, all_pairs, run_cases};
 
 use crate::common::registry;
@@ -68,7 +69,7 @@ fn every_pair_converges_on_the_three_shapes_or_declines_with_a_reason() {
         "treatments.toml lists every pair"
     );
 
-    // (boundary, interior, shape) -> (status, order of the finest run, reason).
+    // (boundary, interior, shape, layout) -> (status, order of the finest run, reason).
     let mut found = BTreeMap::new();
     for r in &records {
         assert_ne!(
@@ -82,12 +83,17 @@ fn every_pair_converges_on_the_three_shapes_or_declines_with_a_reason() {
             r.message
         );
         if r.n == Some(81) || r.status == Status::Skipped {
-            let key = (r.boundary.clone(), r.interior.clone(), r.problem.clone());
+            let key = (
+                r.boundary.clone(),
+                r.interior.clone(),
+                r.problem.clone(),
+                r.layout.clone(),
+            );
             found.insert(key, (r.status, r.order_l2, r.message.clone()));
         }
     }
     let mut report = Vec::new();
-    for ((b, i, shape), (status, order, message)) in &found {
+    for ((b, i, shape, layout), (status, order, message)) in &found {
         let declined = declined(b, i, shape);
         match status {
             Status::Skipped => {
@@ -96,7 +102,7 @@ fn every_pair_converges_on_the_three_shapes_or_declines_with_a_reason() {
                     !message.is_empty(),
                     "{b}/{i} declines {shape} without a reason"
                 );
-                report.push(format!("{b}/{i} {shape}: declined ({message})"));
+                report.push(format!("{b}/{i} {shape} {layout}: declined ({message})"));
             }
             _ => {
                 assert!(!declined, "{b}/{i} no longer declines {shape}");
@@ -108,16 +114,16 @@ fn every_pair_converges_on_the_three_shapes_or_declines_with_a_reason() {
                 };
                 assert!(
                     order >= band,
-                    "{b}/{i} on {shape}: global L2 order {order:.2} below {band}"
+                    "{b}/{i} on {shape} ({layout}): global L2 order {order:.2} below {band}"
                 );
-                report.push(format!("{b}/{i} {shape}: order {order:.2}"));
+                report.push(format!("{b}/{i} {shape} {layout}: order {order:.2}"));
             }
         }
     }
     assert_eq!(
         found.len(),
-        all_pairs(&registry).len() * SHAPES.len(),
-        "one entry per pair and shape"
+        all_pairs(&registry).len() * SHAPES.len() * Layout::ALL.len(),
+        "one entry per pair, shape and layout"
     );
     println!("{}", report.join("\n"));
 }

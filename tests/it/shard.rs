@@ -110,7 +110,7 @@ fn report_and_reproduce_read_merged_directories() {
         merge_shards(&shards, &options.results.join(name), false).unwrap();
     }
     let mut out = Vec::new();
-    bcbench_sun2023::report(&options, registry.code_version(), &mut out).unwrap();
+    bcbench_sun2023::report(&options, &registry, &mut out).unwrap();
     let merged_report = std::fs::read_to_string(options.paper.join("REPRODUCTION.md")).unwrap();
     assert!(merged_report.contains("## 1. Convergence"));
 

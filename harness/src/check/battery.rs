@@ -213,7 +213,7 @@ impl Battery {
     pub const EXPERIMENT: &'static str = "check";
 
     /// The checks for one pair, in scorecard order: patch tests, convergence, robustness, on
-    /// the lattice `layout` (the treatment's natural one, [`natural_layout`]).
+    /// the lattice `layout` (the treatment's natural one, [`crate::Registry::natural_layout`]).
     pub(crate) fn plan(&self, pair: &Pair, layout: Layout) -> Vec<PlannedCheck> {
         let method = Arc::new(MethodSpec::new(&pair.boundary, &pair.interior));
         let regular = ParticleSpec {
@@ -298,16 +298,6 @@ impl Battery {
         }
         out
     }
-}
-
-/// The lattice layout `boundary` declares as natural
-/// ([`bcbench_core::Capabilities::natural_layout`]); the default layout when it is not
-/// registered or not buildable with default parameters (the run then reports why).
-pub(crate) fn natural_layout(registry: &crate::Registry, boundary: &str) -> Layout {
-    registry
-        .build_boundary(boundary, &toml::Table::new())
-        .map(|b| b.plugin.capabilities().natural_layout)
-        .unwrap_or_default()
 }
 
 /// The scorecard name of a condition.

@@ -76,7 +76,7 @@ pub fn run_checks(
     let planned: Vec<(Pair, Vec<battery::PlannedCheck>)> = pairs
         .iter()
         .map(|p| {
-            let layout = battery::natural_layout(registry, &p.boundary);
+            let layout = registry.natural_layout(&p.boundary);
             (p.clone(), battery.plan(p, layout))
         })
         .collect();

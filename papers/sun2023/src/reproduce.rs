@@ -138,14 +138,14 @@ pub fn reproduce(
         "experiments: {:.2} s in all, {beyond_s:.2} s of them for the studies beyond the paper",
         start.elapsed().as_secs_f64()
     )?;
-    report(options, registry.code_version(), out)
+    report(options, registry, out)
 }
 
-/// Rebuilds the report from the logs and prints where it went; `code_version` is that of the
-/// binary writing it.
+/// Rebuilds the report from the logs and prints where it went; `registry` is that of the
+/// binary writing it (its code version, and the layout each treatment declares natural).
 pub fn report(
     options: &ReproduceOptions,
-    code_version: &str,
+    registry: &Registry,
     out: &mut dyn Write,
 ) -> Result<(), Error> {
     let t = Instant::now();
@@ -153,7 +153,8 @@ pub fn report(
         &options.results,
         &options.reference,
         &options.paper,
-        code_version,
+        registry.code_version(),
+        &|b: &str| registry.natural_layout(b),
     )?;
     writeln!(
         out,

@@ -10,6 +10,8 @@ use plotters::prelude::*;
 use super::{
     Drawn, FONT, FigureError, FigureFile, Plot, colour, extent, frame, mesh, render, sci, tick,
 };
+use bcbench_core::Layout;
+
 use crate::{RunRecord, Status};
 
 /// One measured point: treatment index, shape index, cost in seconds, L2 error.
@@ -122,13 +124,19 @@ fn ordered(names: impl Iterator<Item = String>) -> Vec<String> {
     out
 }
 
-/// The error-against-cost figure from the treatment study's regular runs (`None` when no
-/// run solved).
-pub fn cost_figure(regular: &[RunRecord], dir: &Path) -> Result<Option<FigureFile>, FigureError> {
+/// The error-against-cost figure from the treatment study's regular runs, each treatment on
+/// the layout `natural` gives for it, the one it declares natural (`None` when no such run
+/// solved).
+pub fn cost_figure(
+    regular: &[RunRecord],
+    natural: &dyn Fn(&str) -> Layout,
+    dir: &Path,
+) -> Result<Option<FigureFile>, FigureError> {
     let finest = regular.iter().filter_map(|r| r.n).max();
     let ok: Vec<&RunRecord> = regular
         .iter()
         .filter(|r| r.status == Status::Ok && r.n == finest)
+        .filter(|r| r.layout == natural(&r.boundary).as_str())
         .collect();
     if ok.is_empty() {
         return Ok(None);
@@ -169,8 +177,9 @@ pub fn cost_figure(regular: &[RunRecord], dir: &Path) -> Result<Option<FigureFil
         "fig-treatments-cost",
         &format!(
             "Fluid L2 error against setup + solve time of every treatment (colour) on every shape \
-             (marker) at n = {}, regular particles, one panel per interior scheme \
-             (experiments/treatments.toml); declined pairs have no marker.",
+             (marker) at n = {}, regular particles, each treatment on its natural lattice \
+             layout, one panel per interior scheme (experiments/treatments.toml); declined pairs \
+             have no marker.",
             finest.unwrap_or(0)
         ),
     )

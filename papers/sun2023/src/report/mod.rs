@@ -273,18 +273,20 @@ pub fn report_tables(studies: &Studies, reference: &Reference) -> Vec<Table> {
 }
 
 /// Rebuilds the report from the logs under `results` and the reference numbers in
-/// `reference`, writing everything under `paper`.
+/// `reference`, writing everything under `paper`. `natural` gives the lattice layout each
+/// boundary treatment declares natural ([`bcbench_harness::Registry::natural_layout`]).
 pub fn build_report(
     results: &Path,
     reference: &Path,
     paper: &Path,
     code_version: &str,
+    natural: &dyn Fn(&str) -> bcbench_core::Layout,
 ) -> Result<ReportFiles, ReportError> {
     let reference = Reference::load(reference)?;
     let studies = Studies::load(results)?;
     let tables = report_tables(&studies, &reference);
     let [regular, noisy] = treatments::load(results)?;
-    let treatment_tables = treatments::tables(&regular, &noisy);
+    let treatment_tables = treatments::tables(&regular, &noisy, natural);
     let mut tables = tables;
     tables.extend(treatment_tables.iter().cloned());
     let table_dir = paper.join("tables");
@@ -299,7 +301,7 @@ pub fn build_report(
         &reference,
         &paper.join("figures"),
     )?;
-    let cost = crate::figures::cost_figure(&regular, &paper.join("figures"))?;
+    let cost = crate::figures::cost_figure(&regular, natural, &paper.join("figures"))?;
     let link = cost.as_ref().map(|f| {
         let rel = |p: &Path| {
             p.strip_prefix(paper)

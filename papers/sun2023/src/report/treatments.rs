@@ -7,15 +7,18 @@
 //! [`crate::figures::cost_figure`].
 //!
 //! # note
-//! One table per interior scheme, one row per (shape, treatment), the treatments of a shape
-//! ranked by their fluid L2 error at the finest grid. The noisy columns pair each treatment
-//! with `lrbp` on the same seeds (same particles for a given seed), with the two-sided
-//! Wilcoxon signed-rank test of [`crate::stats::paired`]. A declined pair keeps its row, with
-//! the treatment's reason.
+//! One table per interior scheme, one row per (shape, treatment, lattice layout), the rows of
+//! a shape ranked by their fluid L2 error at the finest grid, with a mark on the layout the
+//! treatment declares natural (the one it was designed for). The noisy columns pair each
+//! treatment with `lrbp` on the same seeds and layout (same particles for a given seed), with
+//! the two-sided Wilcoxon signed-rank test of [`crate::stats::paired`]. A declined pair keeps
+//! its row, with the treatment's reason.
 
 use std::collections::{BTreeMap, BTreeSet};
 use std::fmt::Write as _;
 use std::path::Path;
+
+use bcbench_core::Layout;
 
 use super::ReportError;
 use crate::stats::{median, paired};
@@ -74,11 +77,24 @@ fn ordered<'a>(names: impl Iterator<Item = &'a str>) -> Vec<&'a str> {
     out
 }
 
-/// The finest-grid record of each (interior, boundary, problem) of the regular study.
-fn finest(regular: &[RunRecord]) -> BTreeMap<(&str, &str, &str), &RunRecord> {
-    let mut out: BTreeMap<(&str, &str, &str), &RunRecord> = BTreeMap::new();
+/// (interior, boundary, problem, layout): what a row of the tables is about.
+type Key<'a> = (&'a str, &'a str, &'a str, &'a str);
+
+/// The key of a record.
+fn key(r: &RunRecord) -> Key<'_> {
+    (
+        r.interior.as_str(),
+        r.boundary.as_str(),
+        r.problem.as_str(),
+        r.layout.as_str(),
+    )
+}
+
+/// The finest-grid record of each key of the regular study.
+fn finest(regular: &[RunRecord]) -> BTreeMap<Key<'_>, &RunRecord> {
+    let mut out: BTreeMap<Key<'_>, &RunRecord> = BTreeMap::new();
     for r in regular {
-        let key = (r.interior.as_str(), r.boundary.as_str(), r.problem.as_str());
+        let key = key(r);
         let better = out.get(&key).is_none_or(|old| {
             // An ok run beats a skipped one; among ok runs the finest grid wins.
             (r.status == Status::Ok, r.n.unwrap_or(0))
@@ -91,14 +107,12 @@ fn finest(regular: &[RunRecord]) -> BTreeMap<(&str, &str, &str), &RunRecord> {
     out
 }
 
-/// Noisy L2 errors of (interior, boundary, problem), by seed.
-fn noisy_by_seed(noisy: &[RunRecord]) -> BTreeMap<(&str, &str, &str), BTreeMap<u64, f64>> {
-    let mut out: BTreeMap<(&str, &str, &str), BTreeMap<u64, f64>> = BTreeMap::new();
+/// Noisy L2 errors of each key, by seed.
+fn noisy_by_seed(noisy: &[RunRecord]) -> BTreeMap<Key<'_>, BTreeMap<u64, f64>> {
+    let mut out: BTreeMap<Key<'_>, BTreeMap<u64, f64>> = BTreeMap::new();
     for r in noisy.iter().filter(|r| r.status == Status::Ok) {
         if let Some(e) = r.l2.filter(|e| e.is_finite()) {
-            out.entry((r.interior.as_str(), r.boundary.as_str(), r.problem.as_str()))
-                .or_default()
-                .insert(r.seed, e);
+            out.entry(key(r)).or_default().insert(r.seed, e);
         }
     }
     out
@@ -108,6 +122,8 @@ fn noisy_by_seed(noisy: &[RunRecord]) -> BTreeMap<(&str, &str, &str), BTreeMap<u
 struct Row {
     shape: String,
     treatment: String,
+    layout: String,
+    natural: bool,
     l2: Option<f64>,
     boundary_l2: Option<f64>,
     order: Option<f64>,
@@ -120,25 +136,35 @@ struct Row {
     note: String,
 }
 
-/// The rows of one interior scheme, shapes in study order, treatments ranked by L2.
-fn rows(interior: &str, regular: &[RunRecord], noisy: &[RunRecord]) -> Vec<Row> {
+/// The rows of one interior scheme, shapes in study order, (treatment, layout) pairs ranked
+/// by L2; `natural` gives the layout a treatment declares natural.
+fn rows(
+    interior: &str,
+    regular: &[RunRecord],
+    noisy: &[RunRecord],
+    natural: &dyn Fn(&str) -> Layout,
+) -> Vec<Row> {
     let fine = finest(regular);
     let seeds = noisy_by_seed(noisy);
     let shapes = ordered(regular.iter().map(|r| r.problem.as_str()));
     let treatments = ordered(regular.iter().map(|r| r.boundary.as_str()));
+    let layouts = ordered(regular.iter().map(|r| r.layout.as_str()));
     let mut out = Vec::new();
     for shape in shapes {
         let mut block: Vec<Row> = Vec::new();
-        for &b in &treatments {
-            let Some(r) = fine.get(&(interior, b, shape)) else {
+        for (&b, &layout) in treatments
+            .iter()
+            .flat_map(|b| layouts.iter().map(move |l| (b, l)))
+        {
+            let Some(r) = fine.get(&(interior, b, shape, layout)) else {
                 continue;
             };
             let ok = r.status == Status::Ok;
-            let mine = seeds.get(&(interior, b, shape));
-            let base = seeds.get(&(interior, BASELINE, shape));
+            let mine = seeds.get(&(interior, b, shape, layout));
+            let base = seeds.get(&(interior, BASELINE, shape, layout));
             let noisy_failed = noisy
                 .iter()
-                .filter(|n| n.interior == interior && n.boundary == b && n.problem == shape)
+                .filter(|&n| key(n) == (interior, b, shape, layout))
                 .filter(|n| n.status == Status::Failed)
                 .count() as u64;
             let noisy_median = mine.map(|m| median(&m.values().copied().collect::<Vec<_>>()));
@@ -165,6 +191,8 @@ fn rows(interior: &str, regular: &[RunRecord], noisy: &[RunRecord]) -> Vec<Row> 
             block.push(Row {
                 shape: shape.to_string(),
                 treatment: b.to_string(),
+                layout: layout.to_string(),
+                natural: natural(b).as_str() == layout,
                 l2: r.l2.filter(|_| ok),
                 boundary_l2: r.boundary_l2.filter(|_| ok),
                 order: r.order_l2.filter(|_| ok),
@@ -184,7 +212,7 @@ fn rows(interior: &str, regular: &[RunRecord], noisy: &[RunRecord]) -> Vec<Row> 
             (Some(a), Some(b)) => a.total_cmp(&b),
             (Some(_), None) => std::cmp::Ordering::Less,
             (None, Some(_)) => std::cmp::Ordering::Greater,
-            (None, None) => x.treatment.cmp(&y.treatment),
+            (None, None) => (&x.treatment, &x.layout).cmp(&(&y.treatment, &y.layout)),
         });
         out.extend(block);
     }
@@ -200,13 +228,23 @@ pub fn interiors(regular: &[RunRecord]) -> Vec<String> {
 }
 
 /// One table per interior scheme (`treatments-<interior>`); none when the regular study has
-/// no runs.
-pub fn tables(regular: &[RunRecord], noisy: &[RunRecord]) -> Vec<Table> {
+/// no runs. `natural` gives the layout each treatment declares natural (the registry's
+/// [`bcbench_harness::Registry::natural_layout`]).
+pub fn tables(
+    regular: &[RunRecord],
+    noisy: &[RunRecord],
+    natural: &dyn Fn(&str) -> Layout,
+) -> Vec<Table> {
     let finest_n = regular.iter().filter_map(|r| r.n).max().unwrap_or(0);
     let noisy_n: BTreeSet<u64> = noisy.iter().filter_map(|r| r.n).collect();
     let noisy_n = noisy_n
         .iter()
         .map(u64::to_string)
+        .collect::<Vec<_>>()
+        .join(", ");
+    let natural_list = ordered(regular.iter().map(|r| r.boundary.as_str()))
+        .iter()
+        .map(|b| format!("`{b}` {}", natural(b).as_str()))
         .collect::<Vec<_>>()
         .join(", ");
     let grids: BTreeSet<u64> = regular.iter().filter_map(|r| r.n).collect();
@@ -218,7 +256,7 @@ pub fn tables(regular: &[RunRecord], noisy: &[RunRecord]) -> Vec<Table> {
     interiors(regular)
         .iter()
         .map(|interior| {
-            let rows = rows(interior, regular, noisy);
+            let rows = rows(interior, regular, noisy, natural);
             let text = |f: fn(&Row) -> String| rows.iter().map(f).collect::<Vec<_>>();
             let float = |f: fn(&Row) -> Option<f64>| rows.iter().map(f).collect::<Vec<_>>();
             let count = |f: fn(&Row) -> Option<u64>| rows.iter().map(f).collect::<Vec<_>>();
@@ -231,6 +269,11 @@ pub fn tables(regular: &[RunRecord], noisy: &[RunRecord]) -> Vec<Table> {
             )
             .text("shape", text(|r| r.shape.clone()))
             .text("treatment", text(|r| r.treatment.clone()))
+            .text("layout", text(|r| r.layout.clone()))
+            .text(
+                "natural layout",
+                text(|r| if r.natural { "yes" } else { "" }.to_string()),
+            )
             .float(&format!("L2 n={finest_n}"), float(|r| r.l2))
             .float(
                 &format!("boundary L2 n={finest_n}"),
@@ -254,6 +297,12 @@ pub fn tables(regular: &[RunRecord], noisy: &[RunRecord]) -> Vec<Table> {
                  the seeds on which the treatment has a smaller L2 than lrbp on the same \
                  particles, and the two-sided Wilcoxon signed-rank p-value of the paired errors \
                  (exact for up to 25 pairs without ties)"
+            ))
+            .note(&format!(
+                "layout: the lattice of the run, vertex-centred (nodes on the walls, removed) or \
+                 cell-centred (walls half a spacing outside the outermost rows); `natural layout` \
+                 marks the one the treatment declares it was designed for ({natural_list}), and \
+                 the noisy columns pair each treatment with lrbp on the same layout"
             ))
             .note(
                 "the `exact` rows are the reference, what the interior scheme alone gives: \
@@ -324,12 +373,22 @@ pub fn section(
 mod tests {
     use super::*;
 
+    /// Mirror particles on the cell-centred lattice, the others on the vertex-centred one.
+    fn natural(b: &str) -> Layout {
+        if b == "mirror" {
+            Layout::CellCentred
+        } else {
+            Layout::VertexCentred
+        }
+    }
+
     fn record(b: &str, shape: &str, n: u64, seed: u64, l2: f64) -> RunRecord {
         RunRecord {
             experiment: "treatments".into(),
             boundary: b.into(),
             interior: "mps".into(),
             problem: shape.into(),
+            layout: "vertex-centred".into(),
             n: Some(n),
             seed,
             l2: Some(l2),
@@ -361,7 +420,7 @@ mod tests {
                 ]
             })
             .collect();
-        let t = &tables(&regular, &noisy)[0];
+        let t = &tables(&regular, &noisy, &natural)[0];
         assert_eq!(t.name, "treatments-mps");
         assert_eq!(t.text_at("treatment", 0), Some("lrbp"));
         assert_eq!(t.text_at("treatment", 1), Some("vpm"));
@@ -380,5 +439,42 @@ mod tests {
         assert!(md.contains("## 7. Which wall treatment?"), "{md}");
         assert!(md.contains("| box | lrbp |"), "{md}");
         assert!(section(&[], None, &[], &[]).contains("Not run"));
+    }
+
+    #[test]
+    fn each_layout_is_a_row_the_natural_one_is_marked_and_seeds_pair_within_a_layout() {
+        let cell = |mut r: RunRecord| {
+            r.layout = "cell-centred".into();
+            r
+        };
+        let regular = vec![
+            record("mirror", "box", 41, 0, 0.2),
+            cell(record("mirror", "box", 41, 0, 0.02)),
+            record("lrbp", "box", 41, 0, 0.01),
+        ];
+        // lrbp has no cell-centred noisy runs: the cell-centred mirror row pairs with nothing.
+        let noisy: Vec<RunRecord> = (1..=5)
+            .flat_map(|s| {
+                [
+                    record("lrbp", "box", 41, s, 0.1),
+                    record("mirror", "box", 41, s, 0.2),
+                    cell(record("mirror", "box", 41, s, 0.05)),
+                ]
+            })
+            .collect();
+        let t = &tables(&regular, &noisy, &natural)[0];
+        let row = |k: usize| {
+            (
+                t.text_at("treatment", k).unwrap(),
+                t.text_at("layout", k).unwrap(),
+                t.text_at("natural layout", k).unwrap(),
+            )
+        };
+        assert_eq!(row(0), ("lrbp", "vertex-centred", "yes"));
+        assert_eq!(row(1), ("mirror", "cell-centred", "yes"));
+        assert_eq!(row(2), ("mirror", "vertex-centred", ""));
+        assert_eq!(t.number("seeds paired", 1), None);
+        assert_eq!(t.number("seeds paired", 2), Some(5.0));
+        assert!(t.notes.iter().any(|n| n.contains("`mirror` cell-centred")));
     }
 }
