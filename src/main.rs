@@ -4,6 +4,12 @@ use std::process::ExitCode;
 
 use clap::Parser as _;
 
+/// mimalloc instead of the system allocator: the case pipeline builds many small vectors
+/// (stencil rows, neighbour lists), and glibc's arena growth and page faults were a sixth of a
+/// case's CPU time at n = 161. Allocation addresses never reach a result.
+#[global_allocator]
+static ALLOCATOR: mimalloc::MiMalloc = mimalloc::MiMalloc;
+
 fn run(cli: &bcbench::Cli) -> anyhow::Result<()> {
     bcbench::execute(cli, &mut std::io::stdout().lock())?;
     Ok(())
