@@ -20,11 +20,15 @@
 //! - [`WallStudy`]: a wall treatment against several interior schemes on the paper's grids,
 //!   with order bands per shape, and [`check_params`] for a plugin's parameter checks;
 //! - neighbourhoods for stencil tests ([`lattice_where`], [`perturbed_offsets`], [`in_disc`]) and
-//!   [`check_quadratic_exactness`] and [`check_taylor_refusals`] for least-squares Laplacians.
+//!   [`check_quadratic_exactness`] and [`check_taylor_refusals`] for least-squares Laplacians;
+//! - for property tests, [`proptest_config`] and the strategy [`exactness_cases`].
 
 use std::f64::consts::{FRAC_PI_2, PI, TAU};
 use std::ops::RangeInclusive;
 use std::sync::Arc;
+
+use proptest::prelude::*;
+use proptest::test_runner::{Config as ProptestConfig, RngSeed};
 
 use crate::{
     BoundaryPlugin, ConditionKind, Discretisation, Domain, Error, ErrorNorms, ExactSolution,
@@ -42,6 +46,11 @@ pub const RE_FACTOR: f64 = 2.1;
 pub struct Quadratic(pub [f64; 6]);
 
 impl Quadratic {
+    /// The six monomials `1, x, y, x², xy, y²`, one coefficient 1 each, in that order.
+    pub fn monomials() -> [Self; 6] {
+        std::array::from_fn(|k| Self(std::array::from_fn(|j| if j == k { 1.0 } else { 0.0 })))
+    }
+
     /// Coefficients drawn uniformly from `[−1, 1)`, in order, from `rng`.
     pub fn random(rng: &mut SplitMix64) -> Self {
         Self(std::array::from_fn(|_| 2.0 * rng.next_f64() - 1.0))
@@ -585,6 +594,23 @@ where
     }
 }
 
+/// Checks that `from_params` refuses each of `bad` with an [`Error::Parameter`] naming the
+/// parameter given with it.
+///
+/// # Panics
+/// If one is accepted, or refused for another reason or under another name.
+#[track_caller]
+pub fn check_param_names<P: Plugin>(bad: impl IntoIterator<Item = (P::Params, &'static str)>) {
+    for (p, name) in bad {
+        let shown = format!("{p:?}");
+        match P::from_params(p) {
+            Err(Error::Parameter { name: got, .. }) => assert_eq!(got, name, "{shown}"),
+            Err(e) => panic!("{shown}: {e}, not a parameter error"),
+            Ok(_) => panic!("{shown} was accepted"),
+        }
+    }
+}
+
 /// A wall treatment against several interior schemes, on the paper's grids by default: the
 /// end-to-end study of a boundary plugin.
 pub struct WallStudy<B> {
@@ -814,6 +840,53 @@ pub fn lattice_where(ctx: &SchemeContext, keep: impl Fn(Vec2) -> bool) -> Vec<Ve
         .into_iter()
         .filter(|o| keep(*o))
         .collect()
+}
+
+/// The configuration of the plugins' property tests: 256 cases drawn from the fixed seed
+/// `seed` (so a run is reproducible), and no failure files written into the source tree.
+pub fn proptest_config(seed: u64) -> ProptestConfig {
+    ProptestConfig {
+        cases: 256,
+        rng_seed: RngSeed::Fixed(seed),
+        failure_persistence: None,
+        ..ProptestConfig::default()
+    }
+}
+
+/// One case of the quadratic exactness property of an interior scheme: a quadratic, and a
+/// perturbed lattice neighbourhood ([`perturbed_offsets`] of `seed` and `noise`) of spacing
+/// `dr` about `centre`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ExactnessCase {
+    /// The quadratic to reproduce.
+    pub q: Quadratic,
+    /// Perturbation seed.
+    pub seed: u64,
+    /// Perturbation radius in units of `dr`.
+    pub noise: f64,
+    /// Lattice spacing.
+    pub dr: f64,
+    /// Where the Laplacian is taken.
+    pub centre: Vec2,
+}
+
+/// [`ExactnessCase`]s: coefficients in `[−1, 1)`, any seed, noise in `[0, 0.3)`, `dr` in
+/// `[0.005, 1)`, the centre in `[0, 6.3)²` (a box of the paper's size).
+pub fn exactness_cases() -> impl Strategy<Value = ExactnessCase> {
+    (
+        prop::array::uniform6(-1.0f64..1.0),
+        any::<u64>(),
+        0.0f64..0.3,
+        0.005f64..1.0,
+        (0.0f64..6.3, 0.0f64..6.3),
+    )
+        .prop_map(|(a, seed, noise, dr, (cx, cy))| ExactnessCase {
+            q: Quadratic(a),
+            seed,
+            noise,
+            dr,
+            centre: Vec2::new(cx, cy),
+        })
 }
 
 /// Checks that the Laplacian weights that `fit(nb, weights)` writes for the neighbours

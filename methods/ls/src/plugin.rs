@@ -92,46 +92,29 @@ impl Plugin for LeastSquares {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use serde::de::IntoDeserializer;
-    use serde::de::value::{Error as DeError, MapDeserializer};
-
-    fn build(weight_power: f64, min_rcond: f64) -> Result<LeastSquares, Error> {
-        LeastSquares::from_params(LeastSquaresParams {
-            weight_power,
-            min_rcond,
-        })
-    }
+    use bcbench_core::testing::{check_param_names, check_params};
 
     #[test]
     fn from_params_rejects_out_of_range_values() {
+        let params = |weight_power, min_rcond| LeastSquaresParams {
+            weight_power,
+            min_rcond,
+        };
         assert!(LeastSquares::from_params(LeastSquaresParams::default()).is_ok());
-        assert!(build(0.0, 0.0).is_ok());
-        for (p, r, name) in [
-            (-1.0, 1e-8, "weight_power"),
-            (f64::NAN, 1e-8, "weight_power"),
-            (f64::INFINITY, 1e-8, "weight_power"),
-            (2.0, -1e-3, "min_rcond"),
-            (2.0, 1.0, "min_rcond"),
-            (2.0, f64::NAN, "min_rcond"),
-        ] {
-            match build(p, r) {
-                Err(Error::Parameter { name: got, .. }) => assert_eq!(got, name),
-                other => panic!("({p}, {r}) gave {other:?}"),
-            }
-        }
+        assert!(LeastSquares::from_params(params(0.0, 0.0)).is_ok());
+        check_param_names::<LeastSquares>([
+            (params(-1.0, 1e-8), "weight_power"),
+            (params(f64::NAN, 1e-8), "weight_power"),
+            (params(f64::INFINITY, 1e-8), "weight_power"),
+            (params(2.0, -1e-3), "min_rcond"),
+            (params(2.0, 1.0), "min_rcond"),
+            (params(2.0, f64::NAN), "min_rcond"),
+        ]);
     }
 
     #[test]
     fn params_default_and_reject_unknown_fields() {
-        let parse = |fields: Vec<(&'static str, f64)>| {
-            let map = MapDeserializer::<_, DeError>::new(
-                fields.into_iter().map(|(k, v)| (k, v.into_deserializer())),
-            );
-            LeastSquaresParams::deserialize(map)
-        };
-        assert_eq!(parse(vec![]).unwrap(), LeastSquaresParams::default());
-        assert_eq!(parse(vec![("min_rcond", 1e-6)]).unwrap().min_rcond, 1e-6);
-        assert!(parse(vec![("rcond", 1e-6)]).is_err());
+        check_params::<LeastSquares>("rcond", []);
     }
 
     #[test]

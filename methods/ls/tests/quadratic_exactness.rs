@@ -2,12 +2,12 @@
 //! neighbourhood, and refuses degenerate ones.
 
 use bcbench_core::testing::{
-    Quadratic, check_quadratic_exactness, check_taylor_refusals, perturbed_offsets,
+    Quadratic, check_quadratic_exactness, check_taylor_refusals, exactness_cases,
+    perturbed_offsets, proptest_config,
 };
 use bcbench_core::{InteriorScheme, Plugin, SchemeContext, StencilError, Vec2};
 use bcbench_ls::{LeastSquares, LeastSquaresParams, laplacian};
 use proptest::prelude::*;
-use proptest::test_runner::RngSeed;
 
 fn scheme() -> LeastSquares {
     LeastSquares::from_params(LeastSquaresParams::default()).unwrap()
@@ -74,59 +74,30 @@ fn check(
     check_quadratic_exactness(offsets, centre, q, fit).map_err(TestCaseError::fail)
 }
 
-fn config() -> ProptestConfig {
-    ProptestConfig {
-        cases: 256,
-        rng_seed: RngSeed::Fixed(0x15_2012),
-        failure_persistence: None,
-        ..ProptestConfig::default()
-    }
-}
-
 proptest! {
-    #![proptest_config(config())]
+    #![proptest_config(proptest_config(0x15_2012))]
 
     /// Interior: a perturbed lattice neighbourhood, noise up to 0.3 dr, r_e = 2.1 dr.
     #[test]
-    fn exact_on_perturbed_lattice_neighbourhoods(
-        a in prop::array::uniform6(-1.0f64..1.0),
-        seed in any::<u64>(),
-        noise in 0.0f64..0.3,
-        dr in 0.005f64..1.0,
-        cx in 0.0f64..6.3,
-        cy in 0.0f64..6.3,
-    ) {
-        let nb = perturbed(seed, dr, 2.1, noise, Region::Full);
-        check(&nb, Vec2::new(cx, cy), dr, 2.1, &Quadratic(a))?;
+    fn exact_on_perturbed_lattice_neighbourhoods(c in exactness_cases()) {
+        let nb = perturbed(c.seed, c.dr, 2.1, c.noise, Region::Full);
+        check(&nb, c.centre, c.dr, 2.1, &c.q)?;
     }
 
     /// Near a wall: only one side populated, r_e = 2.1 dr, noise up to 0.3 dr.
     #[test]
-    fn exact_on_one_sided_neighbourhoods(
-        a in prop::array::uniform6(-1.0f64..1.0),
-        seed in any::<u64>(),
-        noise in 0.0f64..0.3,
-        first_row in any::<bool>(),
-        dr in 0.005f64..1.0,
-        cx in 0.0f64..6.3,
-        cy in 0.0f64..6.3,
-    ) {
+    fn exact_on_one_sided_neighbourhoods(c in exactness_cases(), first_row in any::<bool>()) {
         let region = if first_row { Region::FirstRow } else { Region::HalfPlane };
-        let nb = perturbed(seed, dr, 2.1, noise, region);
-        check(&nb, Vec2::new(cx, cy), dr, 2.1, &Quadratic(a))?;
+        let nb = perturbed(c.seed, c.dr, 2.1, c.noise, region);
+        check(&nb, c.centre, c.dr, 2.1, &c.q)?;
     }
 
     /// In a right-angled corner: only the quadrant `x, y >= 0`, with the larger support
     /// r_e = 3.1 dr that such a neighbourhood needs to hold enough points.
     #[test]
-    fn exact_on_corner_neighbourhoods(
-        a in prop::array::uniform6(-1.0f64..1.0),
-        seed in any::<u64>(),
-        noise in 0.0f64..0.3,
-        dr in 0.005f64..1.0,
-    ) {
-        let nb = perturbed(seed, dr, 3.1, noise, Region::Quadrant);
-        check(&nb, Vec2::new(1.0, -2.0), dr, 3.1, &Quadratic(a))?;
+    fn exact_on_corner_neighbourhoods(c in exactness_cases()) {
+        let nb = perturbed(c.seed, c.dr, 3.1, c.noise, Region::Quadrant);
+        check(&nb, Vec2::new(1.0, -2.0), c.dr, 3.1, &c.q)?;
     }
 }
 
@@ -135,10 +106,8 @@ fn exact_on_the_perfect_lattice_for_the_monomials() {
     let dr = 0.1;
     let nb = perturbed(0, dr, 2.1, 0.0, Region::Full);
     assert_eq!(nb.len(), 12);
-    for k in 0..6 {
-        let mut a = [0.0; 6];
-        a[k] = 1.0;
-        check(&nb, Vec2::new(0.4, 0.9), dr, 2.1, &Quadratic(a)).unwrap();
+    for q in Quadratic::monomials() {
+        check(&nb, Vec2::new(0.4, 0.9), dr, 2.1, &q).unwrap();
     }
 }
 

@@ -90,14 +90,13 @@ impl Plugin for Lsmps {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use serde::de::IntoDeserializer;
-    use serde::de::value::{Error as DeError, MapDeserializer};
+    use bcbench_core::testing::{check_param_names, check_params};
 
     #[test]
     fn from_params_rejects_out_of_range_values() {
         assert!(Lsmps::from_params(LsmpsParams::default()).is_ok());
         let d = LsmpsParams::default();
-        for (params, name) in [
+        check_param_names::<Lsmps>([
             (
                 LsmpsParams {
                     weight_exponent: -1.0,
@@ -140,25 +139,12 @@ mod tests {
                 },
                 "min_rcond",
             ),
-        ] {
-            match Lsmps::from_params(params) {
-                Err(Error::Parameter { name: got, .. }) => assert_eq!(got, name),
-                other => panic!("{params:?} gave {other:?}"),
-            }
-        }
+        ]);
     }
 
     #[test]
     fn params_default_and_reject_unknown_fields() {
-        let parse = |fields: Vec<(&'static str, f64)>| {
-            let map = MapDeserializer::<_, DeError>::new(
-                fields.into_iter().map(|(k, v)| (k, v.into_deserializer())),
-            );
-            LsmpsParams::deserialize(map)
-        };
-        assert_eq!(parse(vec![]).unwrap(), LsmpsParams::default());
-        assert_eq!(parse(vec![("rs_factor", 2.0)]).unwrap().rs_factor, 2.0);
-        assert!(parse(vec![("rs", 2.0)]).is_err());
+        check_params::<Lsmps>("rs", []);
     }
 
     #[test]

@@ -2,12 +2,12 @@
 //! (regular, perturbed, one-sided), and refuses degenerate ones.
 
 use bcbench_core::testing::{
-    Quadratic, check_quadratic_exactness, check_taylor_refusals, perturbed_offsets,
+    Quadratic, check_quadratic_exactness, check_taylor_refusals, exactness_cases,
+    perturbed_offsets, proptest_config,
 };
 use bcbench_core::{Plugin, SchemeContext, Vec2};
 use bcbench_lsmps::{Lsmps, LsmpsParams};
 use proptest::prelude::*;
-use proptest::test_runner::RngSeed;
 
 /// Checks `Σ c_j (f_j − f_0) = ∇²f` to round-off, relative to the condition number `1/rcond`
 /// of `M_i` ([`check_quadratic_exactness`]).
@@ -26,42 +26,21 @@ fn check(
     check_quadratic_exactness(offsets, centre, q, fit).map_err(TestCaseError::fail)
 }
 
-fn config() -> ProptestConfig {
-    ProptestConfig {
-        cases: 256,
-        rng_seed: RngSeed::Fixed(0x2014_0277),
-        failure_persistence: None,
-        ..ProptestConfig::default()
-    }
-}
-
 proptest! {
-    #![proptest_config(config())]
+    #![proptest_config(proptest_config(0x2014_0277))]
 
     /// Irregular points: a lattice neighbourhood perturbed by up to 0.3 dr, r_e = 2.1 dr.
     #[test]
-    fn exact_on_perturbed_neighbourhoods(
-        a in prop::array::uniform6(-1.0f64..1.0),
-        seed in any::<u64>(),
-        noise in 0.0f64..0.3,
-        dr in 0.005f64..1.0,
-        cx in 0.0f64..6.3,
-        cy in 0.0f64..6.3,
-    ) {
-        let nb = perturbed_offsets(seed, dr, 2.1, noise, |_| true);
-        check(&nb, Vec2::new(cx, cy), dr, 2.1, &Quadratic(a))?;
+    fn exact_on_perturbed_neighbourhoods(c in exactness_cases()) {
+        let nb = perturbed_offsets(c.seed, c.dr, 2.1, c.noise, |_| true);
+        check(&nb, c.centre, c.dr, 2.1, &c.q)?;
     }
 
     /// Beside a wall: lattice rows `y >= 0` only, perturbed, r_e = 2.1 dr.
     #[test]
-    fn exact_on_one_sided_neighbourhoods(
-        a in prop::array::uniform6(-1.0f64..1.0),
-        seed in any::<u64>(),
-        noise in 0.0f64..0.3,
-        dr in 0.005f64..1.0,
-    ) {
-        let nb = perturbed_offsets(seed, dr, 2.1, noise, |o| o.y >= 0.0);
-        check(&nb, Vec2::new(0.3, -1.7), dr, 2.1, &Quadratic(a))?;
+    fn exact_on_one_sided_neighbourhoods(c in exactness_cases()) {
+        let nb = perturbed_offsets(c.seed, c.dr, 2.1, c.noise, |o| o.y >= 0.0);
+        check(&nb, Vec2::new(0.3, -1.7), c.dr, 2.1, &c.q)?;
     }
 }
 
@@ -70,10 +49,8 @@ fn exact_on_the_regular_lattice_for_every_monomial() {
     let dr = 0.1;
     let nb = perturbed_offsets(0, dr, 2.1, 0.0, |_| true);
     assert_eq!(nb.len(), 12);
-    for k in 0..6 {
-        let mut a = [0.0; 6];
-        a[k] = 1.0;
-        check(&nb, Vec2::new(0.4, 0.9), dr, 2.1, &Quadratic(a)).unwrap();
+    for q in Quadratic::monomials() {
+        check(&nb, Vec2::new(0.4, 0.9), dr, 2.1, &q).unwrap();
     }
 }
 

@@ -1,10 +1,9 @@
 //! Where the MPS Laplacian (Eq. 20) is exact and where it is not.
 
-use bcbench_core::testing::{Quadratic, in_disc, perturbed_offsets};
+use bcbench_core::testing::{Quadratic, in_disc, perturbed_offsets, proptest_config};
 use bcbench_core::{ExactSolution, InteriorScheme, Plugin, SchemeContext, SplitMix64, Vec2};
 use bcbench_mps::{Lambda, Mps, MpsParams};
 use proptest::prelude::*;
-use proptest::test_runner::RngSeed;
 
 fn scheme(lambda: Lambda) -> Mps {
     Mps::from_params(MpsParams { lambda }).unwrap()
@@ -21,17 +20,8 @@ fn apply(w: &[f64], nb: &[Vec2], c: Vec2, f: impl Fn(Vec2) -> f64) -> f64 {
     w.iter().zip(nb).map(|(w, x)| w * (f(*x) - f(c))).sum()
 }
 
-fn config() -> ProptestConfig {
-    ProptestConfig {
-        cases: 256,
-        rng_seed: RngSeed::Fixed(0x4b4f_1996),
-        failure_persistence: None,
-        ..ProptestConfig::default()
-    }
-}
-
 proptest! {
-    #![proptest_config(config())]
+    #![proptest_config(proptest_config(0x4b4f_1996))]
 
     /// On the full perfect lattice with the lattice λ, Eq. 20 reproduces ∇² of every quadratic
     /// `a0 + a1 x + a2 y + a3 x² + a4 xy + a5 y²` (that is, of 1, x, y, x², xy, y²) to round-off.
