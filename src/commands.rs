@@ -54,9 +54,8 @@ pub fn describe_shard(info: &ShardInfo, out: &mut dyn Write) -> Result<(), Error
     };
     writeln!(
         out,
-        "shard {}/{}: {} of {} cases, {share:.1}% of the estimated cost",
+        "shard {}: {} of {} cases, {share:.1}% of the estimated cost",
         info.shard,
-        info.shards,
         info.cases.len(),
         info.plan.len()
     )?;

@@ -12,25 +12,32 @@ use bcbench_core::{convergence_orders, global_order};
 
 use crate::{RunRecord, Status};
 
-/// One convergence series of a set of records.
+/// One convergence series of a set of records: the indices of its runs and their global
+/// orders. What the runs share (experiment, problem, method, seed, …) is read from any of
+/// them, such as [`Series::first`].
 #[derive(Debug, Clone, PartialEq)]
 pub struct Series {
-    /// Experiment name.
-    pub experiment: String,
-    /// The shared `series_id`.
-    pub series_id: String,
-    /// Problem name.
-    pub problem: String,
-    /// Method label.
-    pub label: String,
-    /// Perturbation seed.
-    pub seed: u64,
     /// Indices of the series' successful records, coarsest first.
     pub runs: Vec<usize>,
     /// Least-squares order of the L2 error, if at least two grids have a positive error.
     pub global_l2: Option<f64>,
     /// Least-squares order of the L∞ error.
     pub global_linf: Option<f64>,
+}
+
+impl Series {
+    /// The coarsest run of the series (every series has at least one run).
+    pub fn first<'r>(&self, records: &'r [RunRecord]) -> &'r RunRecord {
+        &records[self.runs[0]]
+    }
+
+    /// `pick` of every run of the series, coarsest first; `None` reads as NaN.
+    fn column(&self, records: &[RunRecord], pick: fn(&RunRecord) -> Option<f64>) -> Vec<f64> {
+        self.runs
+            .iter()
+            .map(|&i| pick(&records[i]).unwrap_or(f64::NAN))
+            .collect()
+    }
 }
 
 /// Groups the successful records into series, in order of first appearance.
@@ -45,11 +52,6 @@ pub fn series(records: &[RunRecord]) -> Vec<Series> {
             .entry((&r.experiment, &r.series_id))
             .or_insert_with(|| {
                 out.push(Series {
-                    experiment: r.experiment.clone(),
-                    series_id: r.series_id.clone(),
-                    problem: r.problem.clone(),
-                    label: r.label.clone(),
-                    seed: r.seed,
                     runs: Vec::new(),
                     global_l2: None,
                     global_linf: None,
@@ -63,19 +65,9 @@ pub fn series(records: &[RunRecord]) -> Vec<Series> {
         // Coarse to fine; ties keep record order so the result never depends on sorting.
         s.runs
             .sort_by(|a, b| dr(b).total_cmp(&dr(a)).then(a.cmp(b)));
-        let h: Vec<f64> = s.runs.iter().map(dr).collect();
-        let l2: Vec<f64> = s
-            .runs
-            .iter()
-            .map(|i| records[*i].l2.unwrap_or(f64::NAN))
-            .collect();
-        let linf: Vec<f64> = s
-            .runs
-            .iter()
-            .map(|i| records[*i].linf.unwrap_or(f64::NAN))
-            .collect();
-        s.global_l2 = global_order(&h, &l2);
-        s.global_linf = global_order(&h, &linf);
+        let h = s.column(records, |r| r.dr);
+        s.global_l2 = global_order(&h, &s.column(records, |r| r.l2));
+        s.global_linf = global_order(&h, &s.column(records, |r| r.linf));
     }
     out
 }
@@ -88,23 +80,9 @@ pub fn fill_orders(records: &mut [RunRecord]) {
         r.order_linf = None;
     }
     for s in series(records) {
-        let h: Vec<f64> = s
-            .runs
-            .iter()
-            .map(|&i| records[i].dr.unwrap_or(f64::NAN))
-            .collect();
-        let l2: Vec<f64> = s
-            .runs
-            .iter()
-            .map(|&i| records[i].l2.unwrap_or(f64::NAN))
-            .collect();
-        let linf: Vec<f64> = s
-            .runs
-            .iter()
-            .map(|&i| records[i].linf.unwrap_or(f64::NAN))
-            .collect();
-        let o2 = convergence_orders(&h, &l2);
-        let oi = convergence_orders(&h, &linf);
+        let h = s.column(records, |r| r.dr);
+        let o2 = convergence_orders(&h, &s.column(records, |r| r.l2));
+        let oi = convergence_orders(&h, &s.column(records, |r| r.linf));
         for (k, &i) in s.runs.iter().enumerate() {
             records[i].order_l2 = o2[k];
             records[i].order_linf = oi[k];

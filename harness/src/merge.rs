@@ -208,7 +208,7 @@ pub fn merge_shards(
     let experiment = first.info.experiment.clone();
     let report_shards = shards
         .iter()
-        .map(|s| (s.dir.clone(), format!("{}/{}", s.info.shard, s.info.shards)))
+        .map(|s| (s.dir.clone(), s.info.shard.to_string()))
         .collect();
     let mut by_index: BTreeMap<usize, LoggedRun> = BTreeMap::new();
     let mut duplicates = 0;

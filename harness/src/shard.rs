@@ -24,22 +24,26 @@ use serde::{Deserialize, Serialize};
 
 use crate::runner::Prepared;
 use crate::{
-    CacheStats, Case, Error, LoggedRun, Manifest, Registry, RunOptions, RunRecord, Store, digest,
-    output_error, run_cached, write_atomic, write_log, write_runs,
+    CacheStats, Case, Error, LoggedRun, Manifest, Registry, Resolution, RunOptions, RunRecord,
+    Store, digest, output_error, run_cached, write_atomic, write_log, write_runs,
 };
 
 /// Name of the plan file in a shard's output directory.
 pub const SHARD_FILE: &str = "shard.json";
 
-/// Version of the [`SHARD_FILE`] format.
-pub const SHARD_FORMAT: u32 = 1;
+/// Version of the [`SHARD_FILE`] format (2: a plan entry's resolution is `nodes` or
+/// `spacing`, as the manifest gave it).
+pub const SHARD_FORMAT: u32 = 2;
 
-/// One share of an experiment: shard `index` (1-based) of `count`.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+/// One share of an experiment: shard `index` (1-based) of `count`. In [`SHARD_FILE`] its
+/// fields are `shard` and `shards`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
 pub struct Shard {
     /// Which share, in `1..=count`.
+    #[serde(rename = "shard")]
     pub index: usize,
     /// How many shares.
+    #[serde(rename = "shards")]
     pub count: usize,
 }
 
@@ -157,10 +161,9 @@ pub struct PlanEntry {
     pub problem: String,
     /// Method label.
     pub label: String,
-    /// Lattice nodes across the width, if given that way.
-    pub n: Option<u64>,
-    /// Lattice spacing, if given that way.
-    pub dr: Option<f64>,
+    /// The resolution as the manifest gave it (in the file, `nodes` or `spacing`).
+    #[serde(flatten)]
+    pub resolution: Resolution,
     /// Perturbation seed.
     pub seed: u64,
     /// The estimated cost ([`case_cost`]).
@@ -170,10 +173,9 @@ pub struct PlanEntry {
 impl PlanEntry {
     /// A short description for messages: `problem label n=.. seed=.. (case id)`.
     pub fn describe(&self) -> String {
-        let resolution = match (self.n, self.dr) {
-            (Some(n), _) => format!("n={n}"),
-            (None, Some(dr)) => format!("dr={dr}"),
-            (None, None) => "-".to_string(),
+        let resolution = match self.resolution {
+            Resolution::Nodes(n) => format!("n={n}"),
+            Resolution::Spacing(dr) => format!("dr={dr}"),
         };
         format!(
             "{} {} {resolution} seed={} ({})",
@@ -190,11 +192,7 @@ pub fn plan(cases: &[Case], registry: &Registry) -> Vec<PlanEntry> {
             case_id: case_id(case, registry),
             problem: case.problem.name.clone(),
             label: case.method.label.clone(),
-            n: case.resolution.nodes().map(|n| n as u64),
-            dr: match case.resolution {
-                crate::Resolution::Spacing(dr) => Some(dr),
-                crate::Resolution::Nodes(_) => None,
-            },
+            resolution: case.resolution,
             seed: case.seed,
             cost: case_cost(case),
         })
@@ -225,10 +223,9 @@ pub struct ShardInfo {
     pub plan_hash: String,
     /// The code version that ran the shard.
     pub code_version: String,
-    /// This shard, 1-based.
-    pub shard: usize,
-    /// The number of shards.
-    pub shards: usize,
+    /// This shard of the split.
+    #[serde(flatten)]
+    pub shard: Shard,
     /// Every case of the manifest, in manifest order.
     pub plan: Vec<PlanEntry>,
     /// The plan indices of this shard's cases, in the order of its records.
@@ -264,8 +261,7 @@ impl ShardInfo {
             experiment: experiment.to_string(),
             plan_hash: plan_hash(experiment, &plan),
             code_version: registry.code_version().to_string(),
-            shard: shard.index,
-            shards: shard.count,
+            shard,
             plan,
             cases: mine,
         })
@@ -382,9 +378,9 @@ mod tests {
         assert_eq!(counts.iter().sum::<usize>(), 48);
         // The cost grows with the area and with 1/dr².
         let p = &shards[0].plan;
-        let cost = |problem: &str, n: u64| {
+        let cost = |problem: &str, n: usize| {
             p.iter()
-                .find(|e| e.problem == problem && e.n == Some(n))
+                .find(|e| e.problem == problem && e.resolution == Resolution::Nodes(n))
                 .unwrap()
                 .cost
         };

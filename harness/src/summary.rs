@@ -153,7 +153,10 @@ pub fn summary(records: &[RunRecord]) -> String {
         }
         let mine: Vec<_> = all_series
             .iter()
-            .filter(|s| s.experiment == key.0 && s.problem == key.1 && s.label == key.2)
+            .filter(|s| {
+                let r = s.first(records);
+                (r.experiment.as_str(), r.problem.as_str(), r.label.as_str()) == key
+            })
             .collect();
         let g2 = mean(mine.iter().map(|s| s.global_l2));
         let gi = mean(mine.iter().map(|s| s.global_linf));

@@ -1,5 +1,6 @@
 //! The binary reports a bad manifest with its location and exits non-zero.
 
+use std::path::Path;
 use std::process::Command;
 
 use crate::common::{fails, scratch, write};
@@ -31,5 +32,50 @@ fn bad_manifest_fails_with_a_located_message() {
     assert!(
         stderr.contains("bad.toml:8:9: `particles.noise`: noise must be >= 0"),
         "{stderr}"
+    );
+}
+
+/// A claim missing from the reference files stops the report with its file, section and key,
+/// rather than dropping the finding that needs it.
+#[test]
+fn a_missing_claim_fails_the_report_naming_it() {
+    let dir = scratch("missing-claim");
+    let reference = Path::new(env!("CARGO_MANIFEST_DIR")).join("reference");
+    let copy = dir.join("reference");
+    std::fs::create_dir_all(&copy).unwrap();
+    for file in ["table1.csv", "table1-summary.csv", "README.md"] {
+        std::fs::copy(reference.join(file), copy.join(file)).unwrap();
+    }
+    let claims = std::fs::read_to_string(reference.join("claims.toml")).unwrap();
+    let kept: Vec<&str> = claims
+        .lines()
+        .filter(|l| !l.starts_with("mps_vpm_l2_mean"))
+        .collect();
+    assert_eq!(kept.len() + 1, claims.lines().count(), "one line removed");
+    write(&copy, "claims.toml", kept.join("\n"));
+    std::fs::create_dir_all(dir.join("results")).unwrap();
+    let report = |reference: &Path| {
+        let mut c = Command::new(env!("CARGO_BIN_EXE_bcbench"));
+        c.arg("report")
+            .arg("--results")
+            .arg(dir.join("results"))
+            .arg("--paper")
+            .arg(dir.join("paper"))
+            .arg("--reference")
+            .arg(reference);
+        c
+    };
+    let stderr = fails(&mut report(&copy));
+    assert!(
+        stderr.contains("claims.toml")
+            && stderr.contains("`mps_vpm_l2_mean` of section [irregular] is missing")
+            && stderr.contains("expected a number"),
+        "{stderr}"
+    );
+    let ok = report(&reference).output().unwrap();
+    assert!(
+        ok.status.success(),
+        "{}",
+        String::from_utf8_lossy(&ok.stderr)
     );
 }

@@ -34,6 +34,13 @@ fn rejected_at(text: &str, needle: &str, parts: &[&str]) {
     located(error(text), text, needle, parts);
 }
 
+/// [`rejected_at`] for the box manifest of [`box_manifest`] with the node counts `n`, the extra
+/// `[particles]` keys `extra` and the VPM-MPS method.
+#[track_caller]
+fn box_rejected_at(n: &str, extra: &str, needle: &str, parts: &[&str]) {
+    rejected_at(&box_manifest(n, extra, &vpm()), needle, parts);
+}
+
 /// Asserts that `err` starts at the first `needle` of `text` and contains every one of `parts`.
 #[track_caller]
 fn located(err: String, text: &str, needle: &str, parts: &[&str]) {
@@ -49,9 +56,9 @@ fn assert_has(err: &str, parts: &[&str]) {
 
 #[test]
 fn unknown_key_lists_the_valid_ones() {
-    let text = box_manifest("[11]", "resolution = 3", &vpm());
-    rejected_at(
-        &text,
+    box_rejected_at(
+        "[11]",
+        "resolution = 3",
         "resolution",
         &[
             "`particles.resolution`",
@@ -73,9 +80,9 @@ fn unknown_key_lists_the_valid_ones() {
 
 #[test]
 fn wrong_type_names_the_expected_one() {
-    let text = box_manifest("[11]", "re_factor = true", &vpm());
-    rejected_at(
-        &text,
+    box_rejected_at(
+        "[11]",
+        "re_factor = true",
         "true",
         &[
             "`particles.re_factor`",
@@ -84,9 +91,9 @@ fn wrong_type_names_the_expected_one() {
         ],
     );
 
-    let text = box_manifest("[11, \"x\"]", "", &vpm());
-    rejected_at(
-        &text,
+    box_rejected_at(
+        "[11, \"x\"]",
+        "",
         "\"x\"",
         &["`particles.n[1]`", "expected an integer", "found string"],
     );
@@ -116,9 +123,9 @@ fn unknown_method_lists_the_registered_ones() {
 
 #[test]
 fn too_few_nodes_is_rejected_where_written() {
-    let text = box_manifest("[21, 2]", "", &vpm());
-    rejected_at(
-        &text,
+    box_rejected_at(
+        "[21, 2]",
+        "",
         "2]",
         &["`particles.n[1]`", "n = 2 is too small", "at least 3"],
     );
@@ -126,9 +133,9 @@ fn too_few_nodes_is_rejected_where_written() {
 
 #[test]
 fn resolutions_too_fine_to_lay_are_rejected_where_written() {
-    let text = box_manifest("[21, 4000000000]", "", &vpm());
-    rejected_at(
-        &text,
+    box_rejected_at(
+        "[21, 4000000000]",
+        "",
         "4000000000",
         &[
             "`particles.n[1]`",
@@ -152,9 +159,9 @@ fn resolutions_too_fine_to_lay_are_rejected_where_written() {
 
 #[test]
 fn negative_noise_and_noise_beyond_clearance() {
-    let text = box_manifest("[11]", "noise = -0.1", &vpm());
-    rejected_at(
-        &text,
+    box_rejected_at(
+        "[11]",
+        "noise = -0.1",
         "-0.1",
         &["`particles.noise`", "must be >= 0", "-0.1"],
     );

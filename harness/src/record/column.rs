@@ -149,35 +149,29 @@ macro_rules! nullable_field {
 nullable_field!(f64, F64, "a number", { "type": ["number", "null"] });
 nullable_field!(u64, U64, "a count", { "type": ["integer", "null"], "minimum": 0 });
 
-/// A plain float is written as a cell that is never empty; JSON has no NaN, so a non-finite
-/// value comes back from a log as an empty cell, read as NaN.
-impl Field for f64 {
-    const KIND: ColumnKind = ColumnKind::F64;
-    const NULLABLE: bool = false;
-    fn to_cell(&self) -> Cell {
-        Cell::F64(Some(*self))
-    }
-    fn from_cell(cell: Cell) -> Result<Self, String> {
-        Ok(Option::<f64>::from_cell(cell)?.unwrap_or(f64::NAN))
-    }
-    fn json_schema() -> Value {
-        json!({ "type": "number" })
-    }
+/// [`Field`] for a plain `$t`, written as a cell that is never empty and read as the nullable
+/// column of `$t`, an empty cell as `$empty`.
+macro_rules! plain_field {
+    ($t:ty, $variant:ident, $empty:expr, $schema:tt) => {
+        impl Field for $t {
+            const KIND: ColumnKind = ColumnKind::$variant;
+            const NULLABLE: bool = false;
+            fn to_cell(&self) -> Cell {
+                Cell::$variant(Some(*self))
+            }
+            fn from_cell(cell: Cell) -> Result<Self, String> {
+                Ok(Option::<$t>::from_cell(cell)?.unwrap_or($empty))
+            }
+            fn json_schema() -> Value {
+                json!($schema)
+            }
+        }
+    };
 }
 
-impl Field for u64 {
-    const KIND: ColumnKind = ColumnKind::U64;
-    const NULLABLE: bool = false;
-    fn to_cell(&self) -> Cell {
-        Cell::U64(Some(*self))
-    }
-    fn from_cell(cell: Cell) -> Result<Self, String> {
-        Ok(Option::<u64>::from_cell(cell)?.unwrap_or_default())
-    }
-    fn json_schema() -> Value {
-        json!({ "type": "integer", "minimum": 0 })
-    }
-}
+// JSON has no NaN, so a non-finite float comes back from a log as an empty cell, read as NaN.
+plain_field!(f64, F64, f64::NAN, { "type": "number" });
+plain_field!(u64, U64, 0, { "type": "integer", "minimum": 0 });
 
 impl Field for Status {
     const KIND: ColumnKind = ColumnKind::Status;

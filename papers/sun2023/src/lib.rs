@@ -25,8 +25,9 @@ pub use stats::{
     wilcoxon_signed_rank,
 };
 pub use tables::{
-    Cells, PAPER_METHODS, PaperMethod, Reference, ReferenceError, Table, TableFiles,
-    boundary_errors, format_number, monte_carlo, paired_comparisons, table1, table1_summary,
+    Cells, ClaimError, PAPER_METHODS, PaperLevels, PaperMethod, Reference, ReferenceError,
+    Statement, Table, TableFiles, boundary_errors, format_number, monte_carlo, paired_comparisons,
+    table1, table1_summary,
 };
 
 // The harness's types, as the modules of this crate name them.

@@ -7,8 +7,8 @@ use plotters::coord::Shift;
 use plotters::prelude::*;
 
 use super::{
-    Drawn, FigureError, FigureFile, Plot, TickFormat, colour, find, frame, labelled_line, legend,
-    mesh, render,
+    Backend, Drawn, FigureError, FigureFile, Page, Plot, TickFormat, colour, find, frame,
+    labelled_line, legend, mesh, render,
 };
 use crate::{LoggedRun, RunRecord, Status};
 
@@ -65,22 +65,7 @@ impl Panel {
 }
 
 impl Plot for Boundary {
-    fn size(&self) -> (u32, u32) {
-        let rows = self.panels.len().div_ceil(self.cols) as u32;
-        (720 * self.cols as u32, 460 * rows + 40)
-    }
-
-    fn title(&self) -> (&str, u32) {
-        (
-            "Fig. 10: pressure at the boundary points, numerical and exact",
-            21,
-        )
-    }
-
-    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Drawn
-    where
-        DB::ErrorType: 'static,
-    {
+    fn draw<DB: Backend>(&self, root: &DrawingArea<DB, Shift>) -> Drawn {
         let rows = self.panels.len().div_ceil(self.cols);
         for (panel, area) in self
             .panels
@@ -128,8 +113,12 @@ pub fn boundary_figure(runs: &[LoggedRun], dir: &Path) -> Result<Option<FigureFi
     if panels.is_empty() {
         return Ok(None);
     }
+    let cols = 2;
+    let rows = panels.len().div_ceil(cols) as u32;
+    let title = "Fig. 10: pressure at the boundary points, numerical and exact";
     render(
-        &Boundary { panels, cols: 2 },
+        &Boundary { panels, cols },
+        Page::new((720 * cols as u32, 460 * rows + 40), title, 21),
         dir,
         "fig10-boundary",
         "Pressure at the boundary points of the triangle (top) and the quarter disc (bottom), \

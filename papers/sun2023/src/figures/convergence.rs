@@ -7,8 +7,8 @@ use plotters::coord::Shift;
 use plotters::prelude::*;
 
 use super::{
-    Drawn, FigureError, FigureFile, Plot, colour, extent, frame, labelled_line, legend, mesh,
-    render, sci, tick,
+    Backend, Drawn, FigureError, FigureFile, Page, Plot, colour, extent, frame, labelled_line,
+    legend, mesh, render, sci, tick,
 };
 use crate::{LoggedRun, RunRecord, series};
 
@@ -70,21 +70,7 @@ impl Convergence {
 }
 
 impl Plot for Convergence {
-    fn size(&self) -> (u32, u32) {
-        (1400, 650)
-    }
-
-    fn title(&self) -> (&str, u32) {
-        (
-            "Fig. 5: convergence on the Neumann box, regular particles",
-            24,
-        )
-    }
-
-    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Drawn
-    where
-        DB::ErrorType: 'static,
-    {
+    fn draw<DB: Backend>(&self, root: &DrawingArea<DB, Shift>) -> Drawn {
         let panels = root.split_evenly((1, 2));
         self.panel(&panels[0], false)?;
         self.panel(&panels[1], true)
@@ -101,7 +87,7 @@ pub fn convergence_figure(
         .into_iter()
         .filter(|s| s.runs.len() >= 2)
         .map(|s| Curve {
-            label: s.label.clone(),
+            label: s.first(&records).label.clone(),
             points: s
                 .runs
                 .iter()
@@ -115,9 +101,10 @@ pub fn convergence_figure(
     if curves.is_empty() {
         return Ok(None);
     }
-    let plot = Convergence { curves };
+    let title = "Fig. 5: convergence on the Neumann box, regular particles";
     render(
-        &plot,
+        &Convergence { curves },
+        Page::new((1400, 650), title, 24),
         dir,
         "fig5-convergence",
         "Convergence of the relative L2 and L∞ errors with dr on the Neumann box (regular \

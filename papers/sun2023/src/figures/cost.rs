@@ -8,7 +8,8 @@ use plotters::coord::Shift;
 use plotters::prelude::*;
 
 use super::{
-    Drawn, FONT, FigureError, FigureFile, Plot, colour, extent, frame, mesh, render, sci, tick,
+    Backend, Drawn, FONT, FigureError, FigureFile, Page, Plot, colour, extent, frame, mesh, render,
+    sci, tick,
 };
 use crate::{RunRecord, Status};
 
@@ -82,21 +83,7 @@ impl Cost {
 }
 
 impl Plot for Cost {
-    fn size(&self) -> (u32, u32) {
-        (1400, 1000)
-    }
-
-    fn title(&self) -> (&str, u32) {
-        (
-            "Which wall treatment? Error against cost at the finest grid, regular particles",
-            22,
-        )
-    }
-
-    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Drawn
-    where
-        DB::ErrorType: 'static,
-    {
+    fn draw<DB: Backend>(&self, root: &DrawingArea<DB, Shift>) -> Drawn {
         let (legend, body) = root.split_vertically(40);
         self.legend(&legend)?;
         let cols = 2;
@@ -163,8 +150,10 @@ pub fn cost_figure(regular: &[RunRecord], dir: &Path) -> Result<Option<FigureFil
         shapes,
         points,
     };
+    let title = "Which wall treatment? Error against cost at the finest grid, regular particles";
     render(
         &plot,
+        Page::new((1400, 1000), title, 22),
         dir,
         "fig-treatments-cost",
         &format!(

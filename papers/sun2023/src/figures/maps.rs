@@ -11,7 +11,10 @@ use plotters::coord::Shift;
 use plotters::coord::types::RangedCoordf64;
 use plotters::prelude::*;
 
-use super::{Drawn, FONT, FigureError, FigureFile, LayoutStudy, Plot, colour, find, render, tick};
+use super::{
+    Backend, Drawn, FONT, FigureError, FigureFile, LayoutStudy, Page, Plot, colour, find, render,
+    tick,
+};
 use crate::tables::is_fluid;
 use crate::{LoggedRun, RunFields, RunRecord, Status};
 
@@ -302,20 +305,17 @@ impl Panel for LayoutPanel {
     }
 }
 
-impl<P: Panel> Plot for Grid<P> {
-    fn size(&self) -> (u32, u32) {
+impl<P: Panel> Grid<P> {
+    /// Draws the grid into `dir/<name>.{png,svg}`: `cols` panels of `cell` pixels a row.
+    fn render(&self, dir: &Path, name: &str, caption: &str) -> Result<FigureFile, FigureError> {
         let rows = self.panels.len().div_ceil(self.cols) as u32;
-        (self.cell.0 * self.cols as u32, self.cell.1 * rows + 40)
+        let size = (self.cell.0 * self.cols as u32, self.cell.1 * rows + 40);
+        render(self, Page::new(size, &self.title, 21), dir, name, caption)
     }
+}
 
-    fn title(&self) -> (&str, u32) {
-        (self.title.as_str(), 21)
-    }
-
-    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Drawn
-    where
-        DB::ErrorType: 'static,
-    {
+impl<P: Panel> Plot for Grid<P> {
+    fn draw<DB: Backend>(&self, root: &DrawingArea<DB, Shift>) -> Drawn {
         let rows = self.panels.len().div_ceil(self.cols);
         let areas = root.split_evenly((rows, self.cols));
         for (panel, area) in self.panels.iter().zip(&areas) {
@@ -413,7 +413,7 @@ pub fn layout_figure(
         panels,
         cell: (620, 740),
     };
-    render(&grid, dir, name, caption).map(Some)
+    grid.render(dir, name, caption).map(Some)
 }
 
 fn map_panel(record: &RunRecord, fields: &RunFields, error: bool) -> MapPanel {
@@ -510,7 +510,7 @@ fn two_column_maps(
         cols: 2,
         cell: (720, 620),
     };
-    render(&grid, dir, name, caption).map(Some)
+    grid.render(dir, name, caption).map(Some)
 }
 
 /// Fig. 11: error maps of the triangle and the quarter disc, MPS-VPM and MPS-LRBP.

@@ -71,16 +71,38 @@ pub struct FigureFile {
 /// The result of drawing onto an area.
 pub(crate) type Drawn = Result<(), Box<dyn std::error::Error>>;
 
+/// A plotters backend whose errors can be boxed into [`Drawn`]: the bitmap and the SVG one.
+pub(crate) trait Backend: DrawingBackend<ErrorType: 'static> {}
+
+impl<DB: DrawingBackend<ErrorType: 'static>> Backend for DB {}
+
 /// A figure, drawable on any plotters backend.
 pub(crate) trait Plot {
-    /// Size in pixels.
-    fn size(&self) -> (u32, u32);
-    /// The title drawn above the figure, and its font size.
-    fn title(&self) -> (&str, u32);
-    /// Draws the figure on `root` (already filled white, below the title).
-    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Drawn
-    where
-        DB::ErrorType: 'static;
+    /// Draws the figure on `root` (already filled white, below the title of its [`Page`]).
+    fn draw<DB: Backend>(&self, root: &DrawingArea<DB, Shift>) -> Drawn;
+}
+
+/// The page a [`Plot`] is drawn on: its size in pixels, and the title drawn at its top with
+/// the title's font size.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) struct Page<'a> {
+    /// Width and height in pixels.
+    pub size: (u32, u32),
+    /// The title.
+    pub title: &'a str,
+    /// The title's font size.
+    pub title_size: u32,
+}
+
+impl<'a> Page<'a> {
+    /// A page of `size` pixels titled `title` at font size `title_size`.
+    pub(crate) fn new(size: (u32, u32), title: &'a str, title_size: u32) -> Self {
+        Self {
+            size,
+            title,
+            title_size,
+        }
+    }
 }
 
 /// The font family every text uses.
@@ -198,18 +220,15 @@ where
     Ok(())
 }
 
-/// Fills `root` white, draws `plot` on it and presents it.
-fn draw_on<DB: DrawingBackend>(
+/// Fills `root` white, titles it as `page` says, draws `plot` below and presents it.
+fn draw_on<DB: Backend>(
     plot: &impl Plot,
+    page: Page<'_>,
     root: &DrawingArea<DB, Shift>,
-) -> Result<(), String>
-where
-    DB::ErrorType: 'static,
-{
+) -> Result<(), String> {
     let drawn: Drawn = (|| {
         root.fill(&WHITE)?;
-        let (title, size) = plot.title();
-        plot.draw(&root.titled(title, (FONT, size).into_font())?)?;
+        plot.draw(&root.titled(page.title, (FONT, page.title_size).into_font())?)?;
         root.present()?;
         Ok(())
     })();
@@ -241,9 +260,10 @@ fn encode_png(rgb: &[u8], (w, h): (u32, u32)) -> Result<Vec<u8>, String> {
     Ok(out)
 }
 
-/// Draws `plot` into `dir/<name>.png` and `dir/<name>.svg`.
+/// Draws `plot` on `page` into `dir/<name>.png` and `dir/<name>.svg`.
 pub(crate) fn render(
     plot: &impl Plot,
+    page: Page<'_>,
     dir: &Path,
     name: &str,
     caption: &str,
@@ -258,17 +278,17 @@ pub(crate) fn render(
         }
     };
     register_fonts().map_err(fail(&png_path))?;
-    let size = plot.size();
+    let size = page.size;
     let mut rgb = vec![0u8; size.0 as usize * size.1 as usize * 3];
     {
         let root = BitMapBackend::with_buffer(&mut rgb, size).into_drawing_area();
-        draw_on(plot, &root).map_err(fail(&png_path))?;
+        draw_on(plot, page, &root).map_err(fail(&png_path))?;
     }
     let png = encode_png(&rgb, size).map_err(fail(&png_path))?;
     let mut svg = String::new();
     {
         let root = SVGBackend::with_string(&mut svg, size).into_drawing_area();
-        draw_on(plot, &root).map_err(fail(&svg_path))?;
+        draw_on(plot, page, &root).map_err(fail(&svg_path))?;
     }
     for (path, bytes) in [(&png_path, png), (&svg_path, svg.into_bytes())] {
         crate::write_atomic(path, &bytes).map_err(|e| fail(path)(e.to_string()))?;
@@ -314,7 +334,7 @@ pub fn draw_figures(
     convergence: &[LoggedRun],
     irregular: &[LoggedRun],
     shapes: &[LoggedRun],
-    reference: &crate::tables::Reference,
+    levels: &[(&crate::tables::PaperMethod, crate::tables::PaperLevels)],
     dir: &Path,
 ) -> Result<Vec<FigureFile>, FigureError> {
     let mut out = Vec::new();
@@ -326,7 +346,7 @@ pub fn draw_figures(
     push(layout_figure(convergence, LayoutStudy::Box, dir)?);
     push(convergence_figure(convergence, dir)?);
     push(layout_figure(irregular, LayoutStudy::Irregular, dir)?);
-    push(seeds_figure(irregular, reference, dir)?);
+    push(seeds_figure(irregular, levels, dir)?);
     push(pressure_maps_figure(irregular, dir)?);
     push(layout_figure(shapes, LayoutStudy::Shapes, dir)?);
     push(boundary_figure(shapes, dir)?);

@@ -9,7 +9,10 @@ use plotters::coord::Shift;
 use plotters::coord::ranged1d::ValueFormatter;
 use plotters::prelude::*;
 
-use super::{Drawn, FONT, FigureError, FigureFile, Plot, colour, frame, mesh, render, sci, tick};
+use super::{
+    Backend, Drawn, FONT, FigureError, FigureFile, Page, Plot, colour, frame, mesh, render, sci,
+    tick,
+};
 
 /// A point `(x, y)` with an optional band `(lo, hi)`.
 pub type BandPoint = (f64, f64, Option<(f64, f64)>);
@@ -168,18 +171,7 @@ impl Panel {
 }
 
 impl Plot for Lines {
-    fn size(&self) -> (u32, u32) {
-        (560 * self.panels.len().max(1) as u32 + 40, 560)
-    }
-
-    fn title(&self) -> (&str, u32) {
-        (self.title.as_str(), 22)
-    }
-
-    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Drawn
-    where
-        DB::ErrorType: 'static,
-    {
+    fn draw<DB: Backend>(&self, root: &DrawingArea<DB, Shift>) -> Drawn {
         let areas = root.split_evenly((1, self.panels.len().max(1)));
         for (panel, area) in self.panels.iter().zip(&areas) {
             panel.draw_on(area)?;
@@ -202,5 +194,6 @@ pub fn lines_figure(
     {
         return Ok(None);
     }
-    render(lines, dir, name, caption).map(Some)
+    let size = (560 * lines.panels.len().max(1) as u32 + 40, 560);
+    render(lines, Page::new(size, &lines.title, 22), dir, name, caption).map(Some)
 }

@@ -8,10 +8,11 @@ use plotters::coord::Shift;
 use plotters::prelude::*;
 
 use super::{
-    Drawn, FigureError, FigureFile, Plot, colour, frame, labelled_line, legend, mesh, render, sci,
+    Backend, Drawn, FigureError, FigureFile, Page, Plot, colour, frame, labelled_line, legend,
+    mesh, render, sci,
 };
 use crate::stats::describe;
-use crate::tables::{PaperMethod, Reference};
+use crate::tables::{PaperLevels, PaperMethod};
 use crate::{LoggedRun, Status};
 
 struct Method {
@@ -143,22 +144,7 @@ impl Seeds {
 }
 
 impl Plot for Seeds {
-    fn size(&self) -> (u32, u32) {
-        (1500, 650)
-    }
-
-    fn title(&self) -> (&str, u32) {
-        (
-            "Fig. 7: L2 errors over the perturbed layouts (box: quartiles, bar: median, ×: mean, \
-             whiskers: min and max)",
-            20,
-        )
-    }
-
-    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Drawn
-    where
-        DB::ErrorType: 'static,
-    {
+    fn draw<DB: Backend>(&self, root: &DrawingArea<DB, Shift>) -> Drawn {
         let (left, right) = root.split_horizontally(700);
         self.per_seed(&left)?;
         self.boxes(&right)
@@ -168,7 +154,7 @@ impl Plot for Seeds {
 /// Fig. 7 from the irregular runs (`None` if there are none).
 pub fn seeds_figure(
     runs: &[LoggedRun],
-    reference: &Reference,
+    levels: &[(&PaperMethod, PaperLevels)],
     dir: &Path,
 ) -> Result<Option<FigureFile>, FigureError> {
     let mut methods: Vec<Method> = Vec::new();
@@ -179,13 +165,10 @@ pub fn seeds_figure(
         let k = match methods.iter().position(|m| m.label == r.label) {
             Some(k) => k,
             None => {
-                let paper = PaperMethod::of(&r.boundary, &r.interior).and_then(|p| {
-                    let (lo, hi) =
-                        reference.claim_range("irregular", &format!("{}_l2_range", p.key))?;
-                    let mean =
-                        reference.claim_number("irregular", &format!("{}_l2_mean", p.key))?;
-                    Some((lo, hi, mean))
-                });
+                let paper = levels
+                    .iter()
+                    .find(|(m, _)| m.boundary == r.boundary && m.interior == r.interior)
+                    .map(|(_, l)| (l.low, l.high, l.mean));
                 methods.push(Method {
                     label: r.label.clone(),
                     errors: Vec::new(),
@@ -202,8 +185,11 @@ pub fn seeds_figure(
     for m in &mut methods {
         m.errors.sort_by_key(|e| e.0);
     }
+    let title = "Fig. 7: L2 errors over the perturbed layouts (box: quartiles, bar: median, ×: mean, \
+                 whiskers: min and max)";
     render(
         &Seeds { methods },
+        Page::new((1500, 650), title, 20),
         dir,
         "fig7-seeds",
         "L2 error of every perturbed 41 × 41 layout, per method: (a) per seed, (b) box plots \

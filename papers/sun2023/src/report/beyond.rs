@@ -20,7 +20,9 @@ use plotters::coord::Shift;
 use plotters::prelude::*;
 
 use super::ReportError;
-use crate::figures::{Drawn, FigureFile, Plot, extent, frame, legend, mesh, render, sci, tick};
+use crate::figures::{
+    Backend, Drawn, FigureFile, Page, Plot, extent, frame, legend, mesh, render, sci, tick,
+};
 use crate::tables::{Table, TableFiles};
 use crate::{RunRecord, Status};
 use bcbench_core::global_order;
@@ -84,6 +86,27 @@ fn fmt_f(v: f64) -> String {
     }
 }
 
+/// A table as the section shows it: its rows, then its notes as a list.
+fn table_text(t: &Table) -> String {
+    let mut text = t.markdown_rows();
+    text.push('\n');
+    for n in &t.notes {
+        let _ = writeln!(text, "- {n}");
+    }
+    text.push('\n');
+    text
+}
+
+impl Beyond {
+    /// Links the figure `f`, if drawn, from `text` and keeps it.
+    fn figure(&mut self, text: &mut String, f: Option<FigureFile>) {
+        if let Some(f) = f {
+            let _ = writeln!(text, "![{}](figures/{}.png)\n", f.caption, f.name);
+            self.figures.push(f);
+        }
+    }
+}
+
 /// Builds the section from the logs under `results`, writing its tables and figures under
 /// `paper`.
 pub(crate) fn build(results: &Path, paper: &Path) -> Result<Beyond, ReportError> {
@@ -122,12 +145,7 @@ pub(crate) fn build(results: &Path, paper: &Path) -> Result<Beyond, ReportError>
              the triangle and the quarter disc of Section 3.3) is divided by this floor, same \
              interior and grid: a ratio near 1 means the wall adds nothing.\n\n",
         );
-        text.push_str(&t.markdown_rows());
-        text.push('\n');
-        for n in &t.notes {
-            let _ = writeln!(text, "- {n}");
-        }
-        text.push('\n');
+        text.push_str(&table_text(&t));
         out.tables.push(t.write(&tables_dir)?);
     }
     if let Some(order) = &order {
@@ -142,18 +160,10 @@ pub(crate) fn build(results: &Path, paper: &Path) -> Result<Beyond, ReportError>
              Vertex-centred: walls through lattice nodes (the paper's layout); cell-centred: \
              walls half a spacing outside the outermost rows.\n\n",
         );
-        text.push_str(&t.markdown_rows());
-        text.push('\n');
-        for n in &t.notes {
-            let _ = writeln!(text, "- {n}");
-        }
-        text.push('\n');
+        text.push_str(&table_text(&t));
         text.push_str(&order_verdicts(&groups));
         out.tables.push(t.write(&tables_dir)?);
-        if let Some(f) = order_figure(&groups, &figures_dir)? {
-            let _ = writeln!(text, "![{}](figures/{}.png)\n", f.caption, f.name);
-            out.figures.push(f);
-        }
+        out.figure(&mut text, order_figure(&groups, &figures_dir)?);
     }
     if let Some(placement) = &placement {
         let (t, stats) = placement_table(placement);
@@ -165,18 +175,10 @@ pub(crate) fn build(results: &Path, paper: &Path) -> Result<Beyond, ReportError>
              median relative L2 error over the offsets and the ratio of the largest to the \
              median; per treatment and shape, the order of the median.\n\n",
         );
-        text.push_str(&t.markdown_rows());
-        text.push('\n');
-        for n in &t.notes {
-            let _ = writeln!(text, "- {n}");
-        }
-        text.push('\n');
+        text.push_str(&table_text(&t));
         text.push_str(&placement_findings(&stats));
         out.tables.push(t.write(&tables_dir)?);
-        if let Some(f) = placement_figure(placement, &figures_dir)? {
-            let _ = writeln!(text, "![{}](figures/{}.png)\n", f.caption, f.name);
-            out.figures.push(f);
-        }
+        out.figure(&mut text, placement_figure(placement, &figures_dir)?);
     }
     text.push_str("Files of these three studies:\n\n");
     for t in &out.tables {
@@ -459,19 +461,16 @@ impl Panels {
     }
 }
 
+impl Panels {
+    /// The page: `grid` (rows, columns) of 430 × 400-pixel panels, titled.
+    fn page(&self) -> Page<'_> {
+        let size = (430 * self.grid.1 as u32, 400 * self.grid.0 as u32 + 40);
+        Page::new(size, &self.title, 22)
+    }
+}
+
 impl Plot for Panels {
-    fn size(&self) -> (u32, u32) {
-        (430 * self.grid.1 as u32, 400 * self.grid.0 as u32 + 40)
-    }
-
-    fn title(&self) -> (&str, u32) {
-        (self.title.as_str(), 22)
-    }
-
-    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Drawn
-    where
-        DB::ErrorType: 'static,
-    {
+    fn draw<DB: Backend>(&self, root: &DrawingArea<DB, Shift>) -> Drawn {
         let areas = root.split_evenly(self.grid);
         for (k, area) in areas.iter().enumerate().take(self.panels.len()) {
             self.panel(area, k)?;
@@ -529,6 +528,7 @@ fn order_figure(groups: &[OrderGroup], dir: &Path) -> Result<Option<FigureFile>,
     };
     Ok(Some(render(
         &plot,
+        plot.page(),
         dir,
         "beyond-boundary-order",
         "Relative L2 error against dr for a cubic solution, which both interior schemes \
@@ -738,6 +738,7 @@ fn placement_figure(runs: &[RunRecord], dir: &Path) -> Result<Option<FigureFile>
     };
     Ok(Some(render(
         &plot,
+        plot.page(),
         dir,
         "beyond-placement",
         "Relative L2 error against dr over 20 random lattice offsets per grid: each run as a \

@@ -11,7 +11,7 @@ use super::orders::{conclusion_findings, section31_findings, table1_findings};
 use super::seeds::{irregular_findings, paper_means, same_particles};
 use super::shapes::shapes_findings;
 use crate::stats::paired;
-use crate::tables::{Reference, Table};
+use crate::tables::{Reference, ReferenceError, Table};
 use crate::{FigureFile, LoggedRun, RunRecord, Status};
 use bcbench_harness::StatusCounts;
 
@@ -218,7 +218,7 @@ fn parameters(out: &mut String, runs: &[LoggedRun]) {
 }
 
 /// The headline of the many-seed study: does LRBP beat VPM, and by how much.
-fn lrbp_against_vpm(irr: &[RunRecord], reference: &Reference) -> Option<String> {
+fn lrbp_against_vpm(irr: &[RunRecord], paper_means: &str) -> Option<String> {
     let pick = |b: &str| -> Vec<(u64, f64)> {
         let mut v: Vec<(u64, f64)> = irr
             .iter()
@@ -260,7 +260,7 @@ fn lrbp_against_vpm(irr: &[RunRecord], reference: &Reference) -> Option<String> 
         p.median_ratio,
         p.wilcoxon.map_or(1.0, |w| w.p_value),
         p.wilcoxon.map_or("no test", |w| w.method.as_str()),
-        paper_means(reference),
+        paper_means,
     ))
 }
 
@@ -277,15 +277,16 @@ fn tally(findings: &[Finding]) -> (usize, usize, usize) {
 }
 
 /// The whole document.
-pub(crate) fn render(inputs: &Inputs<'_>) -> String {
+pub(crate) fn render(inputs: &Inputs<'_>) -> Result<String, ReferenceError> {
     let s = inputs.studies;
     let reference = inputs.reference;
     let (conv, irr) = (records(&s.convergence), records(&s.irregular));
-    let t1 = table1_findings(&conv, reference);
-    let s31 = section31_findings(&conv, reference);
-    let s32 = irregular_findings(&irr, &conv, reference);
-    let s33 = shapes_findings(&s.shapes);
-    let s4 = conclusion_findings(&conv, reference);
+    let t1 = table1_findings(&conv, reference)?;
+    let s31 = section31_findings(&conv, reference)?;
+    let s32 = irregular_findings(&irr, &conv, reference)?;
+    let s33 = shapes_findings(&s.shapes, reference)?;
+    let s4 = conclusion_findings(&conv, reference)?;
+    let paper_means = paper_means(reference)?;
     let all: Vec<Finding> = [&t1, &s31, &s32, &s33, &s4]
         .iter()
         .flat_map(|f| f.iter().cloned())
@@ -337,7 +338,7 @@ pub(crate) fn render(inputs: &Inputs<'_>) -> String {
         all.len(),
         ERROR_TOLERANCE * 100.0
     );
-    if let Some(h) = lrbp_against_vpm(&irr, reference) {
+    if let Some(h) = lrbp_against_vpm(&irr, &paper_means) {
         let _ = writeln!(out, "{h}\n");
     }
     out.push_str("| source | claim | verdict |\n|:---|:---|:---|\n");
@@ -385,7 +386,7 @@ pub(crate) fn render(inputs: &Inputs<'_>) -> String {
             }
         );
     }
-    if let Some(h) = lrbp_against_vpm(&irr, reference) {
+    if let Some(h) = lrbp_against_vpm(&irr, &paper_means) {
         let _ = writeln!(out, "{h}\n");
     }
     results(
@@ -431,7 +432,7 @@ pub(crate) fn render(inputs: &Inputs<'_>) -> String {
     }
     out.push('\n');
     out.push_str(inputs.treatments);
-    out
+    Ok(out)
 }
 
 const ERRATA: &str = "## 5. Errata and readings of the paper\n\n\
@@ -453,3 +454,59 @@ choice (pinning one particle, zero mean) can only give larger L2 errors.\n\n\
 radius 2π, read from Fig. 9 (the text gives neither). The ranges and means of Fig. 7 are \
 taken from the text of Section 3.2, not measured on the plot. Table 1's rows were rebuilt from \
 a garbled text extraction so that each column's mean equals the printed mean row.\n\n";
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Every finding on the paper's statements, on no runs at all.
+    fn all_findings(reference: &Reference) -> Result<Vec<Finding>, ReferenceError> {
+        let mut out = table1_findings(&[], reference)?;
+        out.extend(section31_findings(&[], reference)?);
+        out.extend(irregular_findings(&[], &[], reference)?);
+        out.extend(shapes_findings(&[], reference)?);
+        out.extend(conclusion_findings(&[], reference)?);
+        paper_means(reference)?;
+        Ok(out)
+    }
+
+    /// The section and key of the claim `all_findings` fails on.
+    fn failing_claim(reference: &Reference) -> (String, String) {
+        match all_findings(reference) {
+            Err(ReferenceError::Claim(e)) => (e.section, e.key),
+            Err(e) => panic!("not a claim error: {e}"),
+            Ok(f) => panic!("{} findings, no error", f.len()),
+        }
+    }
+
+    #[test]
+    fn every_claim_is_needed_and_a_missing_one_fails_instead_of_dropping_a_finding() {
+        let reference = Reference::load(&crate::reference_dir()).unwrap();
+        let findings = all_findings(&reference).unwrap();
+        assert_eq!(findings.len(), 16);
+        assert!(findings.iter().all(|f| f.outcome == Outcome::NotRun));
+        let ids: Vec<String> = reference.claims["statement"]
+            .as_table()
+            .unwrap()
+            .keys()
+            .cloned()
+            .collect();
+        assert_eq!(ids.len(), 12);
+        for id in &ids {
+            let mut r = reference.clone();
+            r.claims["statement"].as_table_mut().unwrap().remove(id);
+            assert_eq!(failing_claim(&r).0, format!("statement.{id}"));
+        }
+        for key in ["methods", "mps_lrbp_l2_range", "mps_vpm_l2_mean"] {
+            let mut r = reference.clone();
+            r.claims["irregular"].as_table_mut().unwrap().remove(key);
+            assert_eq!(
+                failing_claim(&r),
+                ("irregular".to_string(), key.to_string())
+            );
+        }
+        let mut r = reference.clone();
+        r.summary.get_mut("global").unwrap().remove("mps_lrbp_l2");
+        assert_eq!(failing_claim(&r), ("global".into(), "mps_lrbp_l2".into()));
+    }
+}

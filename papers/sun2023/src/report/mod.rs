@@ -19,8 +19,8 @@ use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
 use crate::tables::{
-    PAPER_METHODS, Reference, ReferenceError, Table, TableFiles, boundary_errors, monte_carlo,
-    paired_comparisons, table1, table1_summary,
+    ClaimError, PAPER_METHODS, Reference, ReferenceError, Table, TableFiles, boundary_errors,
+    monte_carlo, paired_comparisons, table1, table1_summary,
 };
 use crate::{
     FigureError, FigureFile, LogError, LoggedRun, OutputError, RunRecord, decode_log,
@@ -99,6 +99,12 @@ pub enum ReportError {
         /// The I/O error.
         source: std::io::Error,
     },
+}
+
+impl From<ClaimError> for ReportError {
+    fn from(e: ClaimError) -> Self {
+        Self::Reference(e.into())
+    }
 }
 
 /// The runs of the three studies, as logged.
@@ -296,7 +302,7 @@ pub fn build_report(
         &studies.convergence,
         &studies.irregular,
         &studies.shapes,
-        &reference,
+        &reference.levels()?,
         &paper.join("figures"),
     )?;
     let cost = crate::figures::cost_figure(&regular, &paper.join("figures"))?;
@@ -317,10 +323,10 @@ pub fn build_report(
     figures.extend(reviewer::figures(
         &reviewer,
         &studies,
-        &reference,
+        &reference.level("mps_vpm")?,
         &paper.join("figures"),
     )?);
-    let reviewer_text = reviewer::section(&reviewer, &studies, &reference, &figures);
+    let reviewer_text = reviewer::section(&reviewer, &studies, &reference, &figures)?;
     let text = markdown::render(&markdown::Inputs {
         studies: &studies,
         reference: &reference,
@@ -329,7 +335,7 @@ pub fn build_report(
         paper_dir: paper,
         code_version,
         treatments: &treatments,
-    });
+    })?;
     // The part of our own studies comes last, so the paper's sections stay as they were.
     let beyond = beyond::build(results, paper)?;
     let mut text = text;

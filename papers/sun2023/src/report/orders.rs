@@ -1,9 +1,12 @@
 //! The convergence claims: Table 1's mean and global orders, the statements of Section 3.1
 //! about Fig. 5, and the orders of the Conclusions (Section 4).
+//!
+//! Each statement's source, wording and stated order are read from `claims.toml`
+//! ([`Reference::statement`]); a missing one is an error, never a dropped finding.
 
 use super::findings::{Finding, Outcome, f2, order_outcome};
 use crate::stats::mean;
-use crate::tables::{PAPER_METHODS, Reference};
+use crate::tables::{PAPER_METHODS, Reference, ReferenceError};
 use crate::{RunRecord, series};
 
 /// The finding of one order claim: reproduced when every `(ours, paper)` pair of orders
@@ -31,47 +34,91 @@ fn order_finding(
     }
 }
 
-/// The convergence series of one method pair: grids, local orders, means and global orders.
+/// The finding of the order statement `id` of `claims.toml` (its `source`, `claim`, `paper`
+/// and `order`) on the series `orders`: `measure` gives our description and the orders
+/// compared with the stated one; `reason` explains a difference. Not run without a series.
+fn stated_order(
+    reference: &Reference,
+    id: &str,
+    orders: Option<&Orders>,
+    measure: impl FnOnce(&Orders) -> (String, Vec<f64>),
+    reason: impl FnOnce(&Orders) -> String,
+) -> Result<Finding, ReferenceError> {
+    let statement = reference.statement(id)?;
+    let paper = reference.statement_text(id, "paper")?.to_string();
+    let stated = reference.statement_number(id, "order")?;
+    let Some(o) = orders else {
+        return Ok(Finding::missing(&statement.source, &statement.claim, paper));
+    };
+    let (ours, values) = measure(o);
+    let pairs: Vec<(f64, f64)> = values.into_iter().map(|v| (v, stated)).collect();
+    Ok(order_finding(
+        &statement.source,
+        statement.claim,
+        paper,
+        ours,
+        &pairs,
+        || reason(o),
+    ))
+}
+
+/// The orders of one norm of a convergence series.
+pub(crate) struct NormOrders {
+    /// Local orders, grids 2.. .
+    pub local: Vec<f64>,
+    /// The least-squares slope over every grid.
+    pub global: f64,
+}
+
+impl NormOrders {
+    fn mean(&self) -> f64 {
+        mean(&self.local)
+    }
+
+    /// The local order of the finest pair of grids (NaN without one).
+    fn last(&self) -> f64 {
+        self.local.last().copied().unwrap_or(f64::NAN)
+    }
+
+    fn range(&self) -> (f64, f64) {
+        range(&self.local)
+    }
+}
+
+/// The smallest and largest of `v`.
+fn range(v: &[f64]) -> (f64, f64) {
+    v.iter()
+        .fold((f64::MAX, f64::MIN), |a, x| (a.0.min(*x), a.1.max(*x)))
+}
+
+/// The convergence series of one method pair: its L2 and L∞ orders.
 pub(crate) struct Orders {
     /// Method label.
     pub label: String,
-    /// Local L2 orders, grids 2.. .
-    pub local_l2: Vec<f64>,
-    /// Local L∞ orders, grids 2.. .
-    pub local_linf: Vec<f64>,
-    /// Least-squares slopes.
-    pub global_l2: f64,
-    /// Least-squares slope of L∞.
-    pub global_linf: f64,
+    /// Orders of the L2 error.
+    pub l2: NormOrders,
+    /// Orders of the L∞ error.
+    pub linf: NormOrders,
 }
 
 impl Orders {
     pub(crate) fn of(records: &[RunRecord], boundary: &str, interior: &str) -> Option<Self> {
         let s = series(records).into_iter().find(|s| {
-            let r = &records[s.runs[0]];
+            let r = s.first(records);
             r.boundary == boundary && r.interior == interior && s.runs.len() >= 2
         })?;
         let runs: Vec<&RunRecord> = s.runs.iter().map(|&i| &records[i]).collect();
         Some(Self {
             label: runs[0].label.clone(),
-            local_l2: runs.iter().filter_map(|r| r.order_l2).collect(),
-            local_linf: runs.iter().filter_map(|r| r.order_linf).collect(),
-            global_l2: s.global_l2?,
-            global_linf: s.global_linf?,
+            l2: NormOrders {
+                local: runs.iter().filter_map(|r| r.order_l2).collect(),
+                global: s.global_l2?,
+            },
+            linf: NormOrders {
+                local: runs.iter().filter_map(|r| r.order_linf).collect(),
+                global: s.global_linf?,
+            },
         })
-    }
-
-    fn mean_l2(&self) -> f64 {
-        mean(&self.local_l2)
-    }
-
-    fn mean_linf(&self) -> f64 {
-        mean(&self.local_linf)
-    }
-
-    fn range(v: &[f64]) -> (f64, f64) {
-        v.iter()
-            .fold((f64::MAX, f64::MIN), |a, x| (a.0.min(*x), a.1.max(*x)))
     }
 }
 
@@ -82,12 +129,12 @@ fn paper_order_range(reference: &Reference, key: &str) -> (f64, f64) {
         .iter()
         .filter_map(|(_, v)| v.get(&format!("{key}_l2")).copied().flatten())
         .collect();
-    Orders::range(&orders)
+    range(&orders)
 }
 
 /// Why our LRBP orders sit near 2 when the paper's are higher.
 fn lrbp_order_reason(o: &Orders, reference: &Reference) -> String {
-    let (lo, hi) = Orders::range(&o.local_l2);
+    let (lo, hi) = o.l2.range();
     let (plo, phi) = paper_order_range(reference, "mps_lrbp");
     format!(
         "Our local orders are steady ({}–{}) at about 2 on every grid. Every operator the paper \
@@ -106,29 +153,30 @@ fn lrbp_order_reason(o: &Orders, reference: &Reference) -> String {
     )
 }
 
+/// Why our VPM orders may differ from the paper's.
+fn vpm_order_reason(_: &Orders) -> String {
+    "Our VPM reading may close the wall layers differently.".into()
+}
+
 /// Table 1's mean and global rows, per paper method and norm.
-pub(crate) fn table1_findings(conv: &[RunRecord], reference: &Reference) -> Vec<Finding> {
+pub(crate) fn table1_findings(
+    conv: &[RunRecord],
+    reference: &Reference,
+) -> Result<Vec<Finding>, ReferenceError> {
+    let statement = reference.statement("table1_orders")?;
     let mut out = Vec::new();
     for m in &PAPER_METHODS {
         for (norm, name) in [("l2", "L2"), ("linf", "L∞")] {
-            let source = "Table 1";
-            let claim = format!("{} order of convergence, {name} (mean / global)", m.name);
-            let (Some(pm), Some(pg)) = (
-                reference.summary("mean", m.key, norm),
-                reference.summary("global", m.key, norm),
-            ) else {
-                continue;
-            };
+            let claim = statement.claim_for(&[("method", m.name), ("norm", name)]);
+            let pm = reference.printed("mean", m.key, norm)?;
+            let pg = reference.printed("global", m.key, norm)?;
             let paper = format!("{} / {}", f2(pm), f2(pg));
             let Some(o) = Orders::of(conv, m.boundary, m.interior) else {
-                out.push(Finding::missing(source, &claim, paper));
+                out.push(Finding::missing(&statement.source, &claim, paper));
                 continue;
             };
-            let (om, og) = if norm == "l2" {
-                (o.mean_l2(), o.global_l2)
-            } else {
-                (o.mean_linf(), o.global_linf)
-            };
+            let ours = if norm == "l2" { &o.l2 } else { &o.linf };
+            let (om, og) = (ours.mean(), ours.global);
             let outcome = order_outcome(&[(om, pm), (og, pg)]);
             let reason = match (&outcome, m.boundary) {
                 (Outcome::Reproduced, _) => String::new(),
@@ -140,7 +188,7 @@ pub(crate) fn table1_findings(conv: &[RunRecord], reference: &Reference) -> Vec<
                     .into(),
             };
             out.push(Finding {
-                source: source.into(),
+                source: statement.source.clone(),
                 claim,
                 paper,
                 ours: format!("{} / {}", f2(om), f2(og)),
@@ -149,61 +197,61 @@ pub(crate) fn table1_findings(conv: &[RunRecord], reference: &Reference) -> Vec<
             });
         }
     }
-    out
+    Ok(out)
 }
 
 /// The text of Section 3.1.
-pub(crate) fn section31_findings(conv: &[RunRecord], reference: &Reference) -> Vec<Finding> {
-    let text = |k: &str| {
-        reference
-            .claim_text("convergence", k)
-            .unwrap_or("")
-            .to_string()
-    };
-    let mut out = Vec::new();
-    let source = "Section 3.1, Fig. 5";
-
-    let claim = format!("LS-LRBP order \"{}\"", text("ls_order_text"));
-    match Orders::of(conv, "lrbp", "ls") {
-        Some(o) => {
-            let last = o.local_l2.last().copied().unwrap_or(f64::NAN);
-            out.push(order_finding(
-                source,
-                claim,
-                "≈ 3, settling at 2.6".into(),
-                format!(
+pub(crate) fn section31_findings(
+    conv: &[RunRecord],
+    reference: &Reference,
+) -> Result<Vec<Finding>, ReferenceError> {
+    let lrbp_reason = |o: &Orders| lrbp_order_reason(o, reference);
+    let ls_lrbp = Orders::of(conv, "lrbp", "ls");
+    let mps_lrbp = Orders::of(conv, "lrbp", "mps");
+    let mps_vpm = Orders::of(conv, "vpm", "mps");
+    let mut out = vec![
+        stated_order(
+            reference,
+            "ls_lrbp_order",
+            ls_lrbp.as_ref(),
+            |o| {
+                let (lo, hi) = o.l2.range();
+                let last = o.l2.last();
+                let ours = format!(
                     "local L2 orders {}–{}, {} on the finest pair",
-                    f2(Orders::range(&o.local_l2).0),
-                    f2(Orders::range(&o.local_l2).1),
+                    f2(lo),
+                    f2(hi),
                     f2(last)
-                ),
-                &[(last, 2.6)],
-                || lrbp_order_reason(&o, reference),
-            ));
-        }
-        None => out.push(Finding::missing(source, &claim, "≈ 2.6".into())),
-    }
-
-    let claim = format!("MPS-LRBP order \"{}\"", text("mps_lrbp_order_text"));
-    match Orders::of(conv, "lrbp", "mps") {
+                );
+                (ours, vec![last])
+            },
+            lrbp_reason,
+        )?,
+        stated_order(
+            reference,
+            "mps_lrbp_order",
+            mps_lrbp.as_ref(),
+            |o| {
+                (
+                    format!("global L2 order {}", f2(o.l2.global)),
+                    vec![o.l2.global],
+                )
+            },
+            lrbp_reason,
+        )?,
+    ];
+    let fluctuation = reference.statement("mps_lrbp_fluctuation")?;
+    let (plo, phi) = paper_order_range(reference, "mps_lrbp");
+    let paper = format!("local L2 orders {}–{}", f2(plo), f2(phi));
+    out.push(match &mps_lrbp {
+        None => Finding::missing(&fluctuation.source, &fluctuation.claim, paper),
         Some(o) => {
-            out.push(order_finding(
-                source,
-                claim,
-                "≈ 2.5".into(),
-                format!("global L2 order {}", f2(o.global_l2)),
-                &[(o.global_l2, 2.5)],
-                || lrbp_order_reason(&o, reference),
-            ));
-            let (plo, phi) = paper_order_range(reference, "mps_lrbp");
-            let (lo, hi) = Orders::range(&o.local_l2);
+            let (lo, hi) = o.l2.range();
             let steady = hi - lo < 1.0;
-            out.push(Finding {
-                source: source.into(),
-                claim: "MPS-LRBP: \"the convergence rate fluctuates at different initial \
-                        particle spacings\""
-                    .into(),
-                paper: format!("local L2 orders {}–{}", f2(plo), f2(phi)),
+            Finding {
+                source: fluctuation.source,
+                claim: fluctuation.claim,
+                paper,
                 ours: format!("local L2 orders {}–{}", f2(lo), f2(hi)),
                 outcome: if steady {
                     Outcome::Differs(format!(
@@ -222,74 +270,60 @@ pub(crate) fn section31_findings(conv: &[RunRecord], reference: &Reference) -> V
                 } else {
                     String::new()
                 },
-            });
+            }
         }
-        None => out.push(Finding::missing(source, &claim, "≈ 2.5".into())),
-    }
-
-    let claim = format!("MPS-VPM order \"{}\"", text("mps_vpm_order_text"));
-    match Orders::of(conv, "vpm", "mps") {
-        Some(o) => {
-            let last = o.local_l2.last().copied().unwrap_or(f64::NAN);
-            out.push(order_finding(
-                source,
-                claim,
-                "→ 1".into(),
-                format!(
-                    "{} on the finest pair, global {}",
-                    f2(last),
-                    f2(o.global_l2)
-                ),
-                &[(last, 1.0), (o.global_l2, 1.0)],
-                || "Our VPM reading may close the wall layers differently.".into(),
-            ));
-        }
-        None => out.push(Finding::missing(source, &claim, "≈ 1".into())),
-    }
-    out
+    });
+    out.push(stated_order(
+        reference,
+        "mps_vpm_order",
+        mps_vpm.as_ref(),
+        |o| {
+            let last = o.l2.last();
+            let ours = format!(
+                "{} on the finest pair, global {}",
+                f2(last),
+                f2(o.l2.global)
+            );
+            (ours, vec![last, o.l2.global])
+        },
+        vpm_order_reason,
+    )?);
+    Ok(out)
 }
 
 /// The Conclusions' orders (Section 4).
-pub(crate) fn conclusion_findings(conv: &[RunRecord], reference: &Reference) -> Vec<Finding> {
-    let source = "Section 4";
-    let mut out = Vec::new();
+pub(crate) fn conclusion_findings(
+    conv: &[RunRecord],
+    reference: &Reference,
+) -> Result<Vec<Finding>, ReferenceError> {
+    let id = "conclusion_lrbp_order";
+    let statement = reference.statement(id)?;
+    let stated = reference.statement_number(id, "order")?;
     let lrbp: Vec<Orders> = [("lrbp", "ls"), ("lrbp", "mps")]
         .iter()
         .filter_map(|(b, i)| Orders::of(conv, b, i))
         .collect();
-    let claim = format!(
-        "LRBP has \"{}\"",
-        reference
-            .claim_text("conclusions", "claim_lrbp_order")
-            .unwrap_or("third-order convergence accuracy")
-    );
-    let printed: Vec<f64> = ["ls", "mps_lrbp"]
+    let printed = ["ls", "mps_lrbp"]
         .iter()
-        .filter_map(|k| reference.summary("global", k, "l2"))
-        .collect();
-    let (plo, phi) = Orders::range(&printed);
-    let own = if printed.is_empty() {
-        String::new()
+        .map(|k| reference.printed("global", k, "l2"))
+        .collect::<Result<Vec<f64>, _>>()?;
+    let (plo, phi) = range(&printed);
+    let paper = format!("{stated} (its own Table 1: global {}–{})", f2(plo), f2(phi));
+    let lrbp_finding = if lrbp.is_empty() {
+        Finding::missing(&statement.source, &statement.claim, paper)
     } else {
-        format!(" (its own Table 1: global {}–{})", f2(plo), f2(phi))
-    };
-    if lrbp.is_empty() {
-        out.push(Finding::missing(source, &claim, format!("3{own}")));
-    } else {
-        let pairs: Vec<(f64, f64)> = lrbp.iter().map(|o| (o.global_l2, 3.0)).collect();
-        let outcome = order_outcome(&pairs);
+        let pairs: Vec<(f64, f64)> = lrbp.iter().map(|o| (o.l2.global, stated)).collect();
         let ours: Vec<String> = lrbp
             .iter()
-            .map(|o| format!("{} {}", o.label, f2(o.global_l2)))
+            .map(|o| format!("{} {}", o.label, f2(o.l2.global)))
             .collect();
-        out.push(Finding {
-            source: source.into(),
-            claim,
-            paper: format!("3{own}"),
-            ours: format!("global L2 orders: {}", ours.join(", ")),
-            reason: if outcome == Outcome::Reproduced {
-                String::new()
-            } else {
+        order_finding(
+            &statement.source,
+            statement.claim,
+            paper,
+            format!("global L2 orders: {}", ours.join(", ")),
+            &pairs,
+            || {
                 format!(
                     "The paper's own Table 1 does not support third order either (global L2 \
                      orders {}–{}). {}",
@@ -298,27 +332,19 @@ pub(crate) fn conclusion_findings(conv: &[RunRecord], reference: &Reference) -> 
                     lrbp_order_reason(&lrbp[0], reference)
                 )
             },
-            outcome,
-        });
-    }
-    let claim = format!(
-        "MPS with VPM has \"{}\"",
-        reference
-            .claim_text("conclusions", "claim_vpm_order")
-            .unwrap_or("first-order accuracy")
-    );
-    match Orders::of(conv, "vpm", "mps") {
-        Some(o) => {
-            out.push(order_finding(
-                source,
-                claim,
-                "1".into(),
-                format!("global L2 order {}", f2(o.global_l2)),
-                &[(o.global_l2, 1.0)],
-                || "Our VPM reading may close the wall layers differently.".into(),
-            ));
-        }
-        None => out.push(Finding::missing(source, &claim, "1".into())),
-    }
-    out
+        )
+    };
+    let vpm_finding = stated_order(
+        reference,
+        "conclusion_vpm_order",
+        Orders::of(conv, "vpm", "mps").as_ref(),
+        |o| {
+            (
+                format!("global L2 order {}", f2(o.l2.global)),
+                vec![o.l2.global],
+            )
+        },
+        vpm_order_reason,
+    )?;
+    Ok(vec![lrbp_finding, vpm_finding])
 }

@@ -24,7 +24,7 @@ use bcbench_core::{global_order, relative_errors};
 use super::{ReportError, Studies, load_experiment};
 use crate::figures::reviewer::{Curve, Lines, Panel, lines_figure};
 use crate::stats::{BOOTSTRAP_RESAMPLES, BOOTSTRAP_SEED, bootstrap_mean_ci};
-use crate::tables::Reference;
+use crate::tables::{PaperLevels, Reference, ReferenceError};
 use crate::{FigureError, FigureFile, LoggedRun, RunRecord, Status};
 
 /// The experiments of the reviewer's studies, run by `reproduce` after the paper's.
@@ -252,7 +252,7 @@ fn labels(runs: &[&RunRecord]) -> Vec<String> {
 pub fn figures(
     rev: &Reviewer,
     studies: &Studies,
-    reference: &Reference,
+    vpm: &PaperLevels,
     dir: &Path,
 ) -> Result<Vec<FigureFile>, FigureError> {
     let conv: Vec<RunRecord> = studies.convergence.iter().map(|r| r.0.clone()).collect();
@@ -361,9 +361,8 @@ pub fn figures(
         })
         .collect();
     let mut levels = Vec::new();
-    if let Some(m) = reference.claim_number("irregular", "mps_vpm_l2_mean") {
-        levels.push((m, format!("paper's MPS-VPM mean {m}")));
-    }
+    let m = vpm.mean;
+    levels.push((m, format!("paper's MPS-VPM mean {m}")));
     let conv_rules = rev.ok("vpm-dummy-convergence");
     let rule_curves = labels(&conv_rules)
         .iter()
@@ -446,7 +445,7 @@ pub fn section(
     studies: &Studies,
     reference: &Reference,
     figures: &[FigureFile],
-) -> String {
+) -> Result<String, ReferenceError> {
     let conv: Vec<RunRecord> = studies.convergence.iter().map(|r| r.0.clone()).collect();
     let mut out = String::new();
 
@@ -689,8 +688,8 @@ pub fn section(
 
     // 4. VPM's dummy rule.
     out.push_str("### 8.7 VPM's dummy rule\n\n");
-    let paper_mean = reference.claim_number("irregular", "mps_vpm_l2_mean");
-    let paper_range = reference.claim_range("irregular", "mps_vpm_l2_range");
+    let vpm = reference.level("mps_vpm")?;
+    let (paper_mean, paper_range) = (Some(vpm.mean), Some((vpm.low, vpm.high)));
     let our_fig7 = {
         let irr: Vec<f64> = studies
             .irregular
@@ -864,5 +863,5 @@ pub fn section(
              the verdicts of the paper's claims use the mean shift throughout.\n"
         );
     }
-    out
+    Ok(out)
 }

@@ -3,7 +3,7 @@
 
 use super::findings::{ERROR_TOLERANCE, Finding, Outcome, f2, f3};
 use crate::stats::{describe, mean, paired};
-use crate::tables::{PAPER_METHODS, PaperMethod, Reference};
+use crate::tables::{PaperMethod, Reference, ReferenceError};
 use crate::{LoggedRun, RunRecord, Status};
 
 /// Per-seed values of `metric` for the pair, keyed by seed.
@@ -30,17 +30,17 @@ fn on_common_seeds(a: &[(u64, f64)], b: &[(u64, f64)]) -> (Vec<f64>, Vec<f64>) {
 }
 
 /// The paper's mean L2 errors of MPS-LRBP and MPS-VPM on the perturbed layouts, as text.
-pub(crate) fn paper_means(reference: &Reference) -> String {
-    let mean = |k: &str| reference.claim_number("irregular", &format!("{k}_l2_mean"));
-    match (mean("mps_lrbp"), mean("mps_vpm")) {
-        (Some(l), Some(v)) => format!(
-            "mean L2 {} (MPS-LRBP) against {} (MPS-VPM), ratio {}",
-            f2(l),
-            f2(v),
-            f2(l / v)
-        ),
-        _ => "not given".into(),
-    }
+pub(crate) fn paper_means(reference: &Reference) -> Result<String, ReferenceError> {
+    let (l, v) = (
+        reference.level("mps_lrbp")?.mean,
+        reference.level("mps_vpm")?.mean,
+    );
+    Ok(format!(
+        "mean L2 {} (MPS-LRBP) against {} (MPS-VPM), ratio {}",
+        f2(l),
+        f2(v),
+        f2(l / v)
+    ))
 }
 
 /// Figure 7's ranges and means, and the comparisons of Section 3.2.
@@ -48,20 +48,13 @@ pub(crate) fn irregular_findings(
     irr: &[RunRecord],
     conv: &[RunRecord],
     reference: &Reference,
-) -> Vec<Finding> {
-    let source = "Section 3.2, Fig. 7";
+) -> Result<Vec<Finding>, ReferenceError> {
+    let statement = reference.statement("irregular_l2")?;
+    let source = statement.source.as_str();
     let mut out = Vec::new();
-    for key in ["mps_lrbp", "mps_vpm"] {
-        let Some(m) = PAPER_METHODS.iter().find(|m| m.key == key) else {
-            continue;
-        };
-        let (Some((lo, hi)), Some(pm)) = (
-            reference.claim_range("irregular", &format!("{key}_l2_range")),
-            reference.claim_number("irregular", &format!("{key}_l2_mean")),
-        ) else {
-            continue;
-        };
-        let claim = format!("{}: L2 error over the 50 layouts (range, mean)", m.name);
+    for (m, level) in reference.levels()? {
+        let (lo, hi, pm) = (level.low, level.high, level.mean);
+        let claim = statement.claim_for(&[("method", m.name)]);
         let paper = format!("{}–{}, mean {}", f2(lo), f2(hi), f2(pm));
         let values: Vec<f64> = per_seed(irr, m.boundary, m.interior, |r| r.l2)
             .into_iter()
@@ -106,18 +99,18 @@ pub(crate) fn irregular_findings(
     }
     let l = per_seed(irr, "lrbp", "mps", |r| r.l2);
     let v = per_seed(irr, "vpm", "mps", |r| r.l2);
-    let paper_means = paper_means(reference);
-    let claim = "MPS-LRBP is more accurate than MPS-VPM on irregular particles";
+    let paper_means = paper_means(reference)?;
+    let wins = reference.statement("irregular_lrbp_wins")?;
     let (a, b) = on_common_seeds(&l, &v);
     if a.is_empty() {
-        out.push(Finding::missing(source, claim, paper_means.clone()));
+        out.push(Finding::missing(&wins.source, &wins.claim, paper_means));
     } else {
         let p = paired(&a, &b);
         let pv = p.wilcoxon.map_or(1.0, |w| w.p_value);
         let holds = p.wins_a * 2 > p.n && pv < 0.05;
         out.push(Finding {
-            source: source.into(),
-            claim: claim.into(),
+            source: wins.source,
+            claim: wins.claim,
             paper: paper_means,
             ours: format!(
                 "LRBP smaller on {} of {} seeds; median ratio LRBP/VPM {}; Wilcoxon p = {:.2e} \
@@ -138,21 +131,18 @@ pub(crate) fn irregular_findings(
     }
     let lb = per_seed(irr, "lrbp", "mps", |r| r.boundary_l2);
     let vb = per_seed(irr, "vpm", "mps", |r| r.boundary_l2);
-    let claim =
-        "VPM is less accurate at the boundary; LRBP improves the boundary pressure (Fig. 8)";
+    let id = "irregular_boundary";
+    let boundary = reference.statement(id)?;
+    let paper = reference.statement_text(id, "paper")?.to_string();
     let (a, b) = on_common_seeds(&lb, &vb);
     if a.is_empty() {
-        out.push(Finding::missing(
-            "Section 3.2, Fig. 8",
-            claim,
-            "no number".into(),
-        ));
+        out.push(Finding::missing(&boundary.source, &boundary.claim, paper));
     } else {
         let p = paired(&a, &b);
         out.push(Finding {
-            source: "Section 3.2, Fig. 8".into(),
-            claim: claim.into(),
-            paper: "shown in the error maps, no number".into(),
+            source: boundary.source,
+            claim: boundary.claim,
+            paper,
             ours: format!(
                 "boundary-probe L2 error: LRBP {} against VPM {} (means), LRBP smaller on {} of \
                  {} seeds",
@@ -172,7 +162,7 @@ pub(crate) fn irregular_findings(
             reason: String::new(),
         });
     }
-    out
+    Ok(out)
 }
 
 /// The L2 error of the same pair on the regular lattice of the same resolution, from the

@@ -4,6 +4,7 @@
 
 use super::findings::{Finding, Outcome, f3};
 use crate::stats::mean;
+use crate::tables::{Reference, ReferenceError};
 use crate::{LoggedRun, Status};
 
 /// Probe errors split by where the probe sits: on a straight piece or on a curved one.
@@ -32,8 +33,14 @@ pub(crate) fn straight_and_curved(fields: &crate::RunFields) -> (Vec<f64>, Vec<f
 }
 
 /// The claims of Section 3.3, per shape.
-pub(crate) fn shapes_findings(shapes: &[LoggedRun]) -> Vec<Finding> {
-    let source = "Section 3.3, Figs. 10–11";
+pub(crate) fn shapes_findings(
+    shapes: &[LoggedRun],
+    reference: &Reference,
+) -> Result<Vec<Finding>, ReferenceError> {
+    let wins = reference.statement("shapes_lrbp_wins")?;
+    let wins_paper = reference.statement_text("shapes_lrbp_wins", "paper")?;
+    let straight_pieces = reference.statement("shapes_straight_pieces")?;
+    let straight_paper = reference.statement_text("shapes_straight_pieces", "paper")?;
     let mut out = Vec::new();
     let mut problems: Vec<&str> = Vec::new();
     for (r, _) in shapes {
@@ -61,12 +68,9 @@ pub(crate) fn shapes_findings(shapes: &[LoggedRun]) -> Vec<Finding> {
         hi - lo
     };
     for p in problems {
-        let claim = format!(
-            "{p}: MPS-LRBP is more accurate than MPS-VPM inside and on the boundary, with a \
-             smaller error range"
-        );
+        let claim = wins.claim_for(&[("shape", p)]);
         let (Some((l, Some(lf))), Some((v, Some(vf)))) = (find(p, "lrbp"), find(p, "vpm")) else {
-            out.push(Finding::missing(source, &claim, "no number".into()));
+            out.push(Finding::missing(&wins.source, &claim, wins_paper.into()));
             continue;
         };
         let pairs = [
@@ -87,9 +91,9 @@ pub(crate) fn shapes_findings(shapes: &[LoggedRun]) -> Vec<Finding> {
             }
         }
         out.push(Finding {
-            source: source.into(),
+            source: wins.source.clone(),
             claim,
-            paper: "shown in Figs. 10–11, no number".into(),
+            paper: wins_paper.into(),
             ours: format!("LRBP vs VPM: {}", ours.join("; ")),
             outcome: if failed.is_empty() {
                 Outcome::Reproduced
@@ -102,12 +106,9 @@ pub(crate) fn shapes_findings(shapes: &[LoggedRun]) -> Vec<Finding> {
         if !curved.is_empty() && !straight.is_empty() {
             let (s, c) = (mean(&straight), mean(&curved));
             out.push(Finding {
-                source: "Section 3.3, Fig. 10".into(),
-                claim: format!(
-                    "{p}, MPS-LRBP: the boundary error is smaller on the straight pieces than \
-                     on the curved one"
-                ),
-                paper: "shown in Fig. 10, no number".into(),
+                source: straight_pieces.source.clone(),
+                claim: straight_pieces.claim_for(&[("shape", p)]),
+                paper: straight_paper.into(),
                 ours: format!(
                     "mean |p_num − p_exact| at the probes: straight {} ({} probes), curved {} \
                      ({} probes)",
@@ -132,7 +133,7 @@ pub(crate) fn shapes_findings(shapes: &[LoggedRun]) -> Vec<Finding> {
             });
         }
     }
-    out
+    Ok(out)
 }
 
 #[cfg(test)]

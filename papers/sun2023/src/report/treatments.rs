@@ -199,22 +199,17 @@ pub fn interiors(regular: &[RunRecord]) -> Vec<String> {
         .collect()
 }
 
+/// The distinct node counts of `records`, ascending, as `21, 41, 81`.
+fn node_counts(records: &[RunRecord]) -> String {
+    let n: BTreeSet<u64> = records.iter().filter_map(|r| r.n).collect();
+    n.iter().map(u64::to_string).collect::<Vec<_>>().join(", ")
+}
+
 /// One table per interior scheme (`treatments-<interior>`); none when the regular study has
 /// no runs.
 pub fn tables(regular: &[RunRecord], noisy: &[RunRecord]) -> Vec<Table> {
     let finest_n = regular.iter().filter_map(|r| r.n).max().unwrap_or(0);
-    let noisy_n: BTreeSet<u64> = noisy.iter().filter_map(|r| r.n).collect();
-    let noisy_n = noisy_n
-        .iter()
-        .map(u64::to_string)
-        .collect::<Vec<_>>()
-        .join(", ");
-    let grids: BTreeSet<u64> = regular.iter().filter_map(|r| r.n).collect();
-    let grids = grids
-        .iter()
-        .map(u64::to_string)
-        .collect::<Vec<_>>()
-        .join(", ");
+    let (noisy_n, grids) = (node_counts(noisy), node_counts(regular));
     interiors(regular)
         .iter()
         .map(|interior| {

@@ -19,7 +19,9 @@ use polars::prelude::*;
 use crate::OutputError;
 
 pub use montecarlo::{monte_carlo, paired_comparisons};
-pub use reference::{PAPER_METHODS, PaperMethod, Reference, ReferenceError};
+pub use reference::{
+    ClaimError, PAPER_METHODS, PaperLevels, PaperMethod, Reference, ReferenceError, Statement,
+};
 pub use shapes::boundary_errors;
 pub(crate) use shapes::is_fluid;
 pub use table1::{table1, table1_summary};
