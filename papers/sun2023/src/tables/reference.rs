@@ -1,11 +1,15 @@
 //! The paper's numbers, read from the project's `reference/` directory: Table 1 per grid
-//! (`table1.csv`), its printed mean and global rows (`table1-summary.csv`) and the other
-//! quantitative statements (`claims.toml`).
+//! (`table1.csv`), its printed mean and global rows (`table1-summary.csv`), the other
+//! quantitative statements and every statement the report checks, with its source
+//! (`claims.toml`).
 //!
-//! Entry point: [`Reference::load`].
+//! Entry point: [`Reference::load`]; then [`Reference::statement`], [`Reference::level`] and
+//! the `claim_*` readers.
 //!
 //! # note
 //! The CSV files are plain (no quoting); an empty cell is a value the paper does not give.
+//! A claim the report asks for and does not find, or finds of another type, is a
+//! [`ClaimError`]: the report stops rather than drop the finding.
 
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
