@@ -227,6 +227,12 @@ pub fn interiors(regular: &[RunRecord]) -> Vec<String> {
         .collect()
 }
 
+/// The distinct node counts of `records`, ascending, as `21, 41, 81`.
+fn node_counts(records: &[RunRecord]) -> String {
+    let n: BTreeSet<u64> = records.iter().filter_map(|r| r.n).collect();
+    n.iter().map(u64::to_string).collect::<Vec<_>>().join(", ")
+}
+
 /// One table per interior scheme (`treatments-<interior>`); none when the regular study has
 /// no runs. `natural` gives the layout each treatment declares natural (the registry's
 /// [`bcbench_harness::Registry::natural_layout`]).
@@ -236,21 +242,10 @@ pub fn tables(
     natural: &dyn Fn(&str) -> Layout,
 ) -> Vec<Table> {
     let finest_n = regular.iter().filter_map(|r| r.n).max().unwrap_or(0);
-    let noisy_n: BTreeSet<u64> = noisy.iter().filter_map(|r| r.n).collect();
-    let noisy_n = noisy_n
-        .iter()
-        .map(u64::to_string)
-        .collect::<Vec<_>>()
-        .join(", ");
+    let (noisy_n, grids) = (node_counts(noisy), node_counts(regular));
     let natural_list = ordered(regular.iter().map(|r| r.boundary.as_str()))
         .iter()
         .map(|b| format!("`{b}` {}", natural(b).as_str()))
-        .collect::<Vec<_>>()
-        .join(", ");
-    let grids: BTreeSet<u64> = regular.iter().filter_map(|r| r.n).collect();
-    let grids = grids
-        .iter()
-        .map(u64::to_string)
         .collect::<Vec<_>>()
         .join(", ");
     interiors(regular)
