@@ -256,7 +256,8 @@ pub fn assemble(setup: &Setup<'_>, disc: Discretisation) -> Result<Assembled, Er
         let pos: Vec<Vec2> = idx.iter().map(|&j| vis_pos[j]).collect();
         let mut w = Vec::new();
         setup.interior.laplacian(centre, &pos, &mut w)?;
-        let mut terms = Vec::with_capacity(4 * idx.len() + 1);
+        let len = idx.iter().map(|&j| vis_val[j].terms.len()).sum::<usize>() + 1;
+        let mut terms = Vec::with_capacity(len);
         let mut rhs = setup.problem.source(centre);
         let mut diag = 0.0;
         for (&j, &wj) in idx.iter().zip(&w) {
@@ -282,6 +283,7 @@ pub fn assemble(setup: &Setup<'_>, disc: Discretisation) -> Result<Assembled, Er
             Some(row) => explicit_row(row),
             None => interior_row(particles.positions[i], fluid_unknown[i].unwrap_or(0)),
         })
+        .map(|r| r.map(|(terms, f)| (merge_terms(terms), f)))
         .collect::<Result<_, _>>()?;
     let extra_rows: Vec<(Vec<(usize, f64)>, f64)> = disc
         .extra
@@ -291,6 +293,7 @@ pub fn assemble(setup: &Setup<'_>, disc: Discretisation) -> Result<Assembled, Er
             Closure::Interior => interior_row(e.position, extra_offset + k),
             Closure::Equation(row) => explicit_row(row),
         })
+        .map(|r| r.map(|(terms, f)| (merge_terms(terms), f)))
         .collect::<Result<_, _>>()?;
 
     let mut rows = Vec::with_capacity(n + 1);
@@ -302,7 +305,7 @@ pub fn assemble(setup: &Setup<'_>, disc: Discretisation) -> Result<Assembled, Er
                 rows.len()
             )));
         }
-        rows.push(merge_terms(terms));
+        rows.push(terms);
         rhs.push(f);
     }
     let bordered = setup.problem.is_pure_neumann() && rows.iter().all(|t| annihilates_constants(t));
