@@ -52,7 +52,6 @@ fn main() {
     let interior = support::scheme(scheme);
     let lrbp = Lrbp::from_params(params).expect("valid parameters");
     let solution = Arc::new(Expression::parse("exp(x/3)*sin(y/2) + x^2/7").expect("valid"));
-    let case_solution = solution.clone();
     let mut rng = SplitMix64::new(1);
     let offsets: Vec<[f64; 2]> = (0..20)
         .map(|_| {
@@ -72,20 +71,12 @@ fn main() {
             match case.run(&lrbp, interior.as_ref()) {
                 Ok(out) => {
                     let asm = &out.case.assembled;
-                    let mut weakest = (f64::INFINITY, 0usize);
-                    for k in 0..asm.discretisation.extra.len() {
-                        let u = asm.extra_offset + k;
-                        let row = &asm.system.rows[u];
-                        let d = row.iter().find(|(c, _)| *c == u).map_or(0.0, |t| t.1.abs());
-                        let m = row
-                            .iter()
-                            .filter(|(c, _)| *c < asm.unknowns())
-                            .map(|t| t.1.abs())
-                            .fold(0.0, f64::max);
-                        if d / m < weakest.0 {
-                            weakest = (d / m, k);
-                        }
-                    }
+                    let weakest = (0..asm.discretisation.extra.len())
+                        .map(|k| (own_weight(asm, asm.extra_offset + k), k))
+                        .fold(
+                            (f64::INFINITY, 0usize),
+                            |a, b| if b.0 < a.0 { b } else { a },
+                        );
                     let wn = &asm.discretisation.extra[weakest.1];
                     let mut diag = out.diagnostics().to_vec();
                     diag.push(("weakest_own_weight".into(), weakest.0));
@@ -127,102 +118,7 @@ fn main() {
             }
             println!("  worst diagnostics: {:?}", worst.2);
             if let Some(w) = &worst_case {
-                let ev = &w.case.evaluation;
-                let mut e: Vec<(f64, usize)> = ev
-                    .fluid_num
-                    .iter()
-                    .zip(&ev.fluid_exact)
-                    .enumerate()
-                    .map(|(i, (a, b))| ((a - b).abs(), i))
-                    .collect();
-                e.sort_by(|a, b| b.0.total_cmp(&a.0));
-                println!(
-                    "  multiplier {:?}, residual {:?}, shift {:.3e}",
-                    w.multiplier, w.case.report.residual, ev.shift
-                );
-                let asm = &w.case.assembled;
-                let parts = &w.case.particles;
-                let sol = &case_solution;
-                let mut pos = vec![bcbench_core::Vec2::new(0.0, 0.0); asm.unknowns()];
-                let mut class = vec!["fluid"; asm.unknowns()];
-                for (i, u) in asm.fluid_unknown.iter().enumerate() {
-                    if let Some(u) = u {
-                        pos[*u] = parts.positions[i];
-                    }
-                }
-                for (k, node) in asm.discretisation.extra.iter().enumerate() {
-                    pos[asm.extra_offset + k] = node.position;
-                    class[asm.extra_offset + k] = node.class;
-                }
-                let exact: Vec<f64> = pos.iter().map(|x| sol.value(*x)).collect();
-                let mut trunc: Vec<(f64, usize)> = asm
-                    .system
-                    .rows
-                    .iter()
-                    .take(asm.unknowns())
-                    .enumerate()
-                    .map(|(r, row)| {
-                        let v: f64 = row
-                            .iter()
-                            .filter(|(c, _)| *c < exact.len())
-                            .map(|(c, a)| a * exact[*c])
-                            .sum();
-                        ((v - asm.system.rhs[r]).abs(), r)
-                    })
-                    .collect();
-                trunc.sort_by(|a, b| b.0.total_cmp(&a.0));
-                for (t, r) in trunc.iter().take(8) {
-                    let x = pos[*r];
-                    println!(
-                        "  truncation {t:.3e} row {r} ({}) at ({:.4}, {:.4}), s = {:.3} dr",
-                        class[*r],
-                        x.x,
-                        x.y,
-                        domain.signed_distance(x) / w.dr
-                    );
-                }
-                let mut uerr: Vec<(f64, usize)> = w
-                    .case
-                    .solution
-                    .iter()
-                    .zip(&exact)
-                    .enumerate()
-                    .map(|(u, (a, b))| ((a + ev.shift - b).abs(), u))
-                    .collect();
-                uerr.sort_by(|a, b| b.0.total_cmp(&a.0));
-                for (err, u) in uerr.iter().take(10) {
-                    let x = pos[*u];
-                    println!(
-                        "  unknown error {err:.3e} ({}, u {u}) diag/max {:.3} at ({:.4}, {:.4}), s = {:.3} dr, row {:?}",
-                        class[*u],
-                        {
-                            let row = &asm.system.rows[*u];
-                            let d = row.iter().find(|(c, _)| c == u).map_or(0.0, |t| t.1.abs());
-                            let m = row
-                                .iter()
-                                .filter(|(c, _)| *c < exact.len())
-                                .map(|t| t.1.abs())
-                                .fold(0.0, f64::max);
-                            d / m
-                        },
-                        x.x,
-                        x.y,
-                        domain.signed_distance(x) / w.dr,
-                        asm.system.rows[*u]
-                            .iter()
-                            .map(|(c, a)| (*c, (a * 1e3).round() / 1e3))
-                            .collect::<Vec<_>>()
-                    );
-                }
-                for (err, i) in e.iter().take(5) {
-                    let x = w.case.particles.positions[*i];
-                    println!(
-                        "  error {err:.3e} at ({:.4}, {:.4}), s = {:.3} dr",
-                        x.x,
-                        x.y,
-                        domain.signed_distance(x) / w.dr
-                    );
-                }
+                print_worst(w, &domain, solution.as_ref());
             }
         }
         drs.push(case_dr(&domain, n));
@@ -236,4 +132,108 @@ fn main() {
 
 fn case_dr(domain: &bcbench_core::Domain, n: usize) -> f64 {
     bcbench_core::Particles::spacing_for_nodes(domain, n).expect("n >= 3")
+}
+
+/// The coefficient of unknown `u` in its own row relative to the row's largest (the
+/// multiplier column left out).
+fn own_weight(asm: &bcbench_core::Assembled, u: usize) -> f64 {
+    let row = &asm.system.rows[u];
+    let d = row.iter().find(|(c, _)| *c == u).map_or(0.0, |t| t.1.abs());
+    let m = row
+        .iter()
+        .filter(|(c, _)| *c < asm.unknowns())
+        .map(|t| t.1.abs())
+        .fold(0.0, f64::max);
+    d / m
+}
+
+/// The `k` largest of `values`, largest first, with their indices.
+fn largest(values: impl Iterator<Item = f64>, k: usize) -> Vec<(f64, usize)> {
+    let mut v: Vec<(f64, usize)> = values.enumerate().map(|(i, x)| (x, i)).collect();
+    v.sort_by(|a, b| b.0.total_cmp(&a.0));
+    v.truncate(k);
+    v
+}
+
+/// Where the worst offset's error sits: the multiplier, the rows with the largest
+/// truncation error of the exact solution, the unknowns and the fluid particles with the
+/// largest errors.
+fn print_worst(
+    w: &bcbench_core::testing::Outcome,
+    domain: &bcbench_core::Domain,
+    sol: &dyn ExactSolution,
+) {
+    let ev = &w.case.evaluation;
+    println!(
+        "  multiplier {:?}, residual {:?}, shift {:.3e}",
+        w.multiplier, w.case.report.residual, ev.shift
+    );
+    let asm = &w.case.assembled;
+    let mut pos = vec![bcbench_core::Vec2::new(0.0, 0.0); asm.unknowns()];
+    let mut class = vec!["fluid"; asm.unknowns()];
+    for (i, u) in asm.fluid_unknown.iter().enumerate() {
+        if let Some(u) = u {
+            pos[*u] = w.case.particles.positions[i];
+        }
+    }
+    for (k, node) in asm.discretisation.extra.iter().enumerate() {
+        pos[asm.extra_offset + k] = node.position;
+        class[asm.extra_offset + k] = node.class;
+    }
+    let at = |x: bcbench_core::Vec2| {
+        format!(
+            "({:.4}, {:.4}), s = {:.3} dr",
+            x.x,
+            x.y,
+            domain.signed_distance(x) / w.dr
+        )
+    };
+    let exact: Vec<f64> = pos.iter().map(|x| sol.value(*x)).collect();
+    let truncation = asm
+        .system
+        .rows
+        .iter()
+        .take(asm.unknowns())
+        .zip(&asm.system.rhs)
+        .map(|(row, b)| {
+            let v: f64 = row
+                .iter()
+                .filter(|(c, _)| *c < exact.len())
+                .map(|(c, a)| a * exact[*c])
+                .sum();
+            (v - b).abs()
+        });
+    for (t, r) in largest(truncation, 8) {
+        println!(
+            "  truncation {t:.3e} row {r} ({}) at {}",
+            class[r],
+            at(pos[r])
+        );
+    }
+    let unknown_error = w
+        .case
+        .solution
+        .iter()
+        .zip(&exact)
+        .map(|(a, b)| (a + ev.shift - b).abs());
+    for (err, u) in largest(unknown_error, 10) {
+        let row: Vec<_> = asm.system.rows[u]
+            .iter()
+            .map(|(c, a)| (*c, (a * 1e3).round() / 1e3))
+            .collect();
+        println!(
+            "  unknown error {err:.3e} ({}, u {u}) diag/max {:.3} at {}, row {row:?}",
+            class[u],
+            own_weight(asm, u),
+            at(pos[u])
+        );
+    }
+    let fluid_error = ev
+        .fluid_num
+        .iter()
+        .zip(&ev.fluid_exact)
+        .map(|(a, b)| (a - b).abs());
+    for (err, i) in largest(fluid_error, 5) {
+        println!("  error {err:.3e} at {}", at(w.case.particles.positions[i]));
+    }
 }

@@ -10,6 +10,9 @@
 //!   cell centred at the D node of its own block nearest to `x_a − g·R·n(x_a)`, or, on a
 //!   Dirichlet piece, collocation of `p̄(x_a)` on that cell (the mean over equally near D
 //!   nodes);
+//! - where the rows that share one cell are (nearly) singular, they are replaced by their
+//!   least-squares combination with the Neumann collocations at their anchors
+//!   ([`crate::cluster`]);
 //! - band particles (fluid particles with `s < s_int`): tied to the Q2 interpolant of the
 //!   cell centred at their nearest D node; they carry no unknown;
 //! - probes: the Q2 interpolant at boundary points sampled every `probe_spacing · dr`.
@@ -23,6 +26,7 @@ use rayon::prelude::*;
 
 use crate::anchors::anchors;
 use crate::balance::{CellRow, Rules, balance, collocation};
+use crate::cluster::{CellClosure, combine};
 use crate::lattice::{Class, Lattice, Site};
 use crate::region::Region;
 use crate::{LrbpParams, Q2Cell};
@@ -84,8 +88,8 @@ impl Context<'_> {
         Ok((merged, w * rows.iter().map(|r| r.rhs).sum::<f64>()))
     }
 
-    fn row(&self, slots: &[usize], rows: &[CellRow]) -> Result<Closure, Error> {
-        let (terms, rhs) = self.averaged(slots, rows)?;
+    fn row(&self, closure: &CellClosure) -> Result<Closure, Error> {
+        let (terms, rhs) = self.averaged(&closure.centres, &closure.rows)?;
         Ok(Closure::Equation(Row { terms, rhs }))
     }
 
@@ -118,7 +122,7 @@ impl Context<'_> {
         })
     }
 
-    fn d_closure(&self, slot: usize) -> Result<(Closure, f64), Error> {
+    fn d_closure(&self, slot: usize) -> Result<(CellClosure, f64), Error> {
         let centre = self.lattice.position(self.lattice.site_of(slot));
         let region = if self.lattice.distance(slot) >= self.radius {
             Region::full(centre, self.radius)
@@ -127,13 +131,23 @@ impl Context<'_> {
         };
         let fraction = region.area / (std::f64::consts::PI * self.radius * self.radius);
         let r = balance(self.setup.problem, &region, &self.cell(slot), &self.rules);
-        Ok((self.row(&[slot], &[r])?, fraction))
+        let closure = CellClosure {
+            centres: vec![slot],
+            rows: vec![r],
+            side: None,
+        };
+        Ok((closure, fraction))
     }
 
     /// The G row at the node's anchor, on the cell of the D node of its block nearest to
     /// `x_a − g·R·n` (the mean of the rows over tied nodes, so that a symmetric wall gets a
-    /// symmetric row).
-    fn g_closure(&self, slot: usize, anchor: &crate::anchors::Anchor) -> Result<Closure, Error> {
+    /// symmetric row). A Neumann row on a single cell carries the Neumann collocation at the
+    /// anchor, `∇p(x_a)·n(x_a) = q(x_a)` times `1/h`, for [`combine`].
+    fn g_closure(
+        &self,
+        slot: usize,
+        anchor: &crate::anchors::Anchor,
+    ) -> Result<CellClosure, Error> {
         let site: Site = self.lattice.site_of(slot);
         let target = anchor.point - self.params.g_cell_offset * self.radius * anchor.normal;
         let centres = self.lattice.nearest_d(site, 1, target);
@@ -156,7 +170,21 @@ impl Context<'_> {
                 Some(region) => balance(problem, region, &self.cell(c), &self.rules),
             })
             .collect();
-        self.row(&centres, &rows)
+        let side = match (&region, centres.as_slice()) {
+            (Some(_), &[c]) => {
+                let g = self.cell(c).gradients(anchor.point);
+                Some(CellRow {
+                    coeffs: std::array::from_fn(|k| g[k].dot(&anchor.normal) / h),
+                    rhs: problem.flux(anchor.point, anchor.normal) / h,
+                })
+            }
+            _ => None,
+        };
+        Ok(CellClosure {
+            centres,
+            rows,
+            side,
+        })
     }
 }
 
@@ -219,18 +247,33 @@ pub(crate) fn discretise(params: &LrbpParams, setup: &Setup<'_>) -> Result<Discr
         anchor_of[k] = a;
     }
 
-    // One closure per active node, in parallel, collected in order.
-    let closures: Vec<(Closure, Option<f64>)> = active
+    // One closure per active node, in parallel, collected in order; M nodes have none.
+    let built: Vec<(Option<CellClosure>, Option<f64>)> = active
         .par_iter()
         .map(|&k| match ctx.lattice.class(k) {
-            Class::M => Ok((Closure::Interior, None)),
-            Class::D => ctx.d_closure(k).map(|(c, f)| (c, Some(f))),
+            Class::M => Ok((None, None)),
+            Class::D => ctx.d_closure(k).map(|(c, f)| (Some(c), Some(f))),
             Class::G => ctx
                 .g_closure(k, &anchor_list[anchor_of[k]])
-                .map(|c| (c, None)),
+                .map(|c| (Some(c), None)),
             Class::Inactive => unreachable!("only active nodes are listed"),
         })
         .collect::<Result<_, _>>()?;
+    let (mut cells, fractions): (Vec<_>, Vec<_>) = built.into_iter().unzip();
+    let combined = combine(
+        &ctx.lattice,
+        &active,
+        &mut cells,
+        params.min_cell_conditioning,
+    );
+    let closures: Vec<(Closure, Option<f64>)> = cells
+        .par_iter()
+        .zip(fractions)
+        .map(|(c, f)| match c {
+            None => Ok((Closure::Interior, f)),
+            Some(c) => ctx.row(c).map(|r| (r, f)),
+        })
+        .collect::<Result<_, Error>>()?;
     let mut min_fraction = f64::INFINITY;
     let mut cut = 0usize;
     let mut extra = Vec::with_capacity(active.len());
@@ -285,6 +328,11 @@ pub(crate) fn discretise(params: &LrbpParams, setup: &Setup<'_>) -> Result<Discr
         ("anchor_min_gap_h".to_string(), stats.min_gap / h),
         ("anchors_moved".to_string(), stats.moved as f64),
         ("anchor_max_shift_h".to_string(), stats.max_shift / h),
+        ("cells_combined".to_string(), combined.combined as f64),
+        (
+            "min_cell_conditioning".to_string(),
+            combined.min_conditioning,
+        ),
         ("h_over_dr".to_string(), params.h_factor),
         ("radius_h".to_string(), params.radius),
         ("s_int_dr".to_string(), s_int / dr),

@@ -27,6 +27,7 @@ pub use treatment::Lrbp;
 mod anchors;
 mod balance;
 mod closure;
+mod cluster;
 mod lattice;
 mod params;
 mod quadrature;

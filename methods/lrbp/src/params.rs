@@ -36,6 +36,13 @@ pub struct LrbpParams {
     /// Smallest gap between two anchors along the boundary, in units of `h`. Anchors closer
     /// than this are spread apart (least-squares, order preserved). Default 0.5.
     pub anchor_gap: f64,
+    /// Rows that share one Q2 cell (a D node's balance and the G rows written on its cell)
+    /// whose block on their own nodes has a ratio of smallest to largest singular value below
+    /// this are replaced by their least-squares combination with the Neumann collocations at
+    /// the G anchors. Default 0.01: no cell of the paper's box, triangle or quarter disc goes
+    /// below 0.039; next to an acute vertex between Neumann walls the ratio passes through 0
+    /// as the lattice moves. 0 turns the combination off.
+    pub min_cell_conditioning: f64,
     /// Gauss–Legendre points per piece of every line integral (Eq. 7): circle arcs, wall
     /// segments and wall arcs. Default 8: exact for polynomials of degree 15 along a segment
     /// and, on arcs no wider than `max_arc_span` = π/4, within 2e-15 (relative) for the
@@ -61,6 +68,7 @@ impl Default for LrbpParams {
             radius: (2.0f64 / 3.0).sqrt(),
             g_cell_offset: 0.42,
             anchor_gap: 0.5,
+            min_cell_conditioning: 0.01,
             line_points: 8,
             max_arc_span: std::f64::consts::FRAC_PI_4,
             radial_points: 4,
@@ -100,6 +108,13 @@ impl LrbpParams {
             " (units of R)",
         )?;
         range("anchor_gap", self.anchor_gap, 0.0, 1.0, " (units of h)")?;
+        range(
+            "min_cell_conditioning",
+            self.min_cell_conditioning,
+            0.0,
+            1.0,
+            "",
+        )?;
         count("line_points", self.line_points, 1, 32)?;
         range(
             "max_arc_span",

@@ -6,4 +6,5 @@ mod concave;
 mod convergence;
 mod mixed;
 mod patch;
+mod placement;
 mod plumbing;

@@ -95,6 +95,8 @@ fn diagnostics_have_a_stable_order() {
         "anchor_min_gap_h",
         "anchors_moved",
         "anchor_max_shift_h",
+        "cells_combined",
+        "min_cell_conditioning",
         "h_over_dr",
         "radius_h",
         "s_int_dr",

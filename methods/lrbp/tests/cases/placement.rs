@@ -1,0 +1,66 @@
+//! Where the lattice falls next to an acute vertex between two Neumann walls.
+//!
+//! The battery's pentagon has a 48° vertex at (5, 2π). There the domain is thinner than a
+//! Q2 cell, and the D node next to the vertex carries on its cell its own balance and five
+//! G balances, all over small overlapping regions in the wedge. The block of those six rows
+//! on their own nodes is singular for a curve of lattice offsets: at n = 61 and offset
+//! `[0.436, y]` it passes through 0 near y = 0.1717, the pure-Neumann system gains a second
+//! null vector, and the L2 error climbs from 4.1e-4 (y = 0.16) to 3.0e-2 (y = 0.172): 200
+//! times the median over the seeded offsets. Combining such a cell's rows by least squares
+//! with the Neumann collocations at their anchors removes the pole.
+
+use bcbench_core::testing::{Case, notched_pentagon};
+use bcbench_core::{ConditionKind, Expression, Plugin};
+use bcbench_lrbp::{Lrbp, LrbpParams};
+
+use crate::support;
+
+/// L2 errors over the offsets `[0.436, 0.160 + 0.002 k]`, k = 0..=10, at n = 61.
+fn errors_across_the_pole(params: LrbpParams) -> Vec<f64> {
+    let solution =
+        std::sync::Arc::new(Expression::parse("exp(x/3)*sin(y/2) + x^2/7").expect("valid"));
+    let lrbp = Lrbp::from_params(params).expect("valid parameters");
+    (0..=10)
+        .map(|k| {
+            Case::new(
+                notched_pentagon(),
+                solution.clone(),
+                &[ConditionKind::Neumann],
+            )
+            .nodes(61)
+            .offset([0.436, 0.160 + 0.002 * k as f64])
+            .run(&lrbp, &support::mps())
+            .expect("solves")
+            .l2
+        })
+        .collect()
+}
+
+fn max_over_median(e: &[f64]) -> f64 {
+    let mut s = e.to_vec();
+    s.sort_by(f64::total_cmp);
+    s[s.len() - 1] / s[s.len() / 2]
+}
+
+#[test]
+fn no_lattice_offset_is_singular_next_to_an_acute_neumann_vertex() {
+    // Without the combination the pole is there: the sweep is not vacuous.
+    let off = errors_across_the_pole(LrbpParams {
+        min_cell_conditioning: 0.0,
+        ..Default::default()
+    });
+    assert!(
+        max_over_median(&off) > 10.0,
+        "no pole without the combination: {off:?}"
+    );
+    // With it, an offset shift of 0.02 dr moves a second-order error by much less than the
+    // issue's bound of 3 between the worst and the median placement.
+    let on = errors_across_the_pole(LrbpParams::default());
+    assert!(max_over_median(&on) <= 3.0, "{on:?}");
+    let median_off = {
+        let mut s = off.clone();
+        s.sort_by(f64::total_cmp);
+        s[s.len() / 2]
+    };
+    assert!(on.iter().all(|&e| e < median_off), "{on:?} vs {off:?}");
+}
