@@ -64,3 +64,25 @@ fn no_lattice_offset_is_singular_next_to_an_acute_neumann_vertex() {
     };
     assert!(on.iter().all(|&e| e < median_off), "{on:?} vs {off:?}");
 }
+
+#[test]
+fn combined_rows_keep_the_patch_test() {
+    // At the placement where the tip cell's block is nearly singular its rows are combined;
+    // every equation of the combination is exact on Q2 fields, so a quadratic pressure with
+    // exact Neumann data is still reproduced to round-off (least-squares interior). The
+    // round-off bound is that of `patch.rs`.
+    use bcbench_core::testing::Quadratic;
+    let out = Case::new(
+        notched_pentagon(),
+        std::sync::Arc::new(Quadratic([1.3, 0.2, -0.1, 0.05, -0.03, 0.04])),
+        &[ConditionKind::Neumann],
+    )
+    .nodes(61)
+    .offset([0.436, 0.1717])
+    .run(&Lrbp::default(), &support::ls())
+    .expect("solves");
+    let combined = out.diagnostic("cells_combined").expect("reported");
+    eprintln!("combined cells: {combined}, relative L2 {:.2e}", out.l2);
+    assert!(combined >= 1.0, "no cell combined");
+    assert!(out.l2 < 1e-8, "relative L2 {:.3e}", out.l2);
+}
