@@ -39,9 +39,10 @@ pub struct LrbpParams {
     /// Rows that share one Q2 cell (a D node's balance and the G rows written on its cell)
     /// whose block on their own nodes has a ratio of smallest to largest singular value below
     /// this are replaced by their least-squares combination with the Neumann collocations at
-    /// the G anchors. Default 0.01: no cell of the paper's box, triangle or quarter disc goes
-    /// below 0.039; next to an acute vertex between Neumann walls the ratio passes through 0
-    /// as the lattice moves. 0 turns the combination off.
+    /// the G anchors. Default 0.007: next to an acute vertex between Neumann walls the ratio
+    /// passes through 0 as the lattice moves; the corner cell of a cell-centred box, where
+    /// the square rows are the better ones, sits at 0.0096; no cell of the paper's box,
+    /// triangle or quarter disc goes below 0.039. 0 turns the combination off.
     pub min_cell_conditioning: f64,
     /// Gauss–Legendre points per piece of every line integral (Eq. 7): circle arcs, wall
     /// segments and wall arcs. Default 8: exact for polynomials of degree 15 along a segment
@@ -68,7 +69,7 @@ impl Default for LrbpParams {
             radius: (2.0f64 / 3.0).sqrt(),
             g_cell_offset: 0.42,
             anchor_gap: 0.5,
-            min_cell_conditioning: 0.01,
+            min_cell_conditioning: 0.007,
             line_points: 8,
             max_arc_span: std::f64::consts::FRAC_PI_4,
             radial_points: 4,
