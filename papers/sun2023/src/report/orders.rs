@@ -263,9 +263,14 @@ pub(crate) fn section31_findings(
                     Outcome::Reproduced
                 },
                 reason: if steady {
-                    "Our errors fall smoothly with dr: the background lattice is laid the same \
-                     way relative to the wall on every grid. The paper's fluctuation is a \
-                     property of its implementation that its text does not let us rebuild."
+                    "Our errors fall smoothly with dr: the box's walls pass through lattice \
+                     nodes on every grid, so the background lattice is laid the same way \
+                     relative to the wall each time. Section 8.3 moves the walls off the \
+                     lattice: there LRBP's error does depend on where a wall falls between two \
+                     lattice rows (the truncation of its G rows changes with that phase), which \
+                     is one way a sequence of grids whose walls fall at different phases gives \
+                     fluctuating orders like the paper's. Its text does not say how its walls \
+                     meet its lattices, so we cannot rebuild its sequence."
                         .into()
                 } else {
                     String::new()
