@@ -36,8 +36,10 @@
 //! particles the fluid itself is off the lattice and the interior scheme's own inconsistency
 //! is the subject of the study, so this test is then not made.
 //!
-//! Cost: O(N_wall · P) for the first test (a cell list of the images per piece); for the second, one stencil evaluation per particle
-//! next to an off-lattice image, plus cell lists of the particles and images, O(N).
+//! Cost: O(N_wall) for the first test (a cell list of the images per piece); for the second,
+//! one stencil evaluation per particle next to an off-lattice image, plus cell lists of the
+//! particles and images, O(N). The second rebuilds a fluid cell list that the assembly builds
+//! again: a plugin sees no neighbour structure of the core's.
 
 use bcbench_core::{CellList, Error, Ghost, Setup, Vec2};
 
@@ -65,11 +67,14 @@ fn reaches_first_row(setup: &Setup<'_>, images: &Images, treatment: &str) -> Res
     let re = setup.ctx.re;
     let positions = &setup.particles.positions;
     let pieces = setup.problem.domain.pieces().len();
-    // Per piece: its wall images, and its shallowest imaged particle (depth, index).
+    // Per piece: its wall images, the particles imaged across it, and the shallowest of them
+    // (depth, index).
     let mut across: Vec<Vec<Vec2>> = vec![Vec::new(); pieces];
+    let mut imaged: Vec<Vec<usize>> = vec![Vec::new(); pieces];
     let mut shallowest: Vec<Option<(f64, usize)>> = vec![None; pieces];
     for f in &images.feet {
         across[f.piece].push(images.ghosts[f.ghost].position);
+        imaged[f.piece].push(f.particle);
         let depth = (positions[f.particle] - f.position).norm();
         if shallowest[f.piece].is_none_or(|(d, _)| depth < d) {
             shallowest[f.piece] = Some((depth, f.particle));
@@ -80,8 +85,8 @@ fn reaches_first_row(setup: &Setup<'_>, images: &Images, treatment: &str) -> Res
     let seen: Vec<bool> = (0..pieces)
         .map(|k| {
             let cells = CellList::new(&across[k], re);
-            images.feet.iter().filter(|f| f.piece == k).any(|f| {
-                cells.within(positions[f.particle], re, &mut near);
+            imaged[k].iter().any(|&i| {
+                cells.within(positions[i], re, &mut near);
                 !near.is_empty()
             })
         })

@@ -17,8 +17,8 @@ use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 use bcbench_harness::{
-    Error, LogError, Manifest, OutputError, Registry, RunRecord, Status, Store, input_error,
-    output_error, progress_bar, run_experiment, with_threads,
+    Error, LogError, Manifest, OutputError, PluginKind, Registry, RunRecord, Status, Store,
+    input_error, output_error, progress_bar, run_experiment, with_threads,
 };
 
 use crate::report::{EXPERIMENTS, REVIEWER_EXPERIMENTS, ReportError, STUDIES, build_report};
@@ -149,12 +149,19 @@ pub fn report(
     out: &mut dyn Write,
 ) -> Result<(), Error> {
     let t = Instant::now();
+    // Each treatment's natural layout, read once (building a plugin per lookup is wasted work).
+    let natural: std::collections::BTreeMap<&str, bcbench_core::Layout> = registry
+        .plugins()
+        .into_iter()
+        .filter(|(kind, _)| *kind == PluginKind::Boundary)
+        .map(|(_, info)| (info.name, registry.natural_layout(info.name)))
+        .collect();
     let files = build_report(
         &options.results,
         &options.reference,
         &options.paper,
         registry.code_version(),
-        &|b: &str| registry.natural_layout(b),
+        &|b: &str| natural.get(b).copied().unwrap_or_default(),
     )?;
     writeln!(
         out,
