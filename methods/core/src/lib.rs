@@ -47,6 +47,7 @@ pub type Vec2 = nalgebra::Vector2<f64>;
 
 mod amg;
 mod assembly;
+mod condition;
 mod error;
 mod evaluation;
 mod geometry;
@@ -63,6 +64,7 @@ mod problem;
 mod rng;
 mod scheme;
 mod solution;
+mod sparse_lu;
 pub mod taylor;
 #[cfg(any(test, feature = "testing"))]
 pub mod testing;

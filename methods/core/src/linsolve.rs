@@ -24,7 +24,9 @@
 use std::time::{Duration, Instant};
 
 use crate::Error;
+use crate::condition::{Factors, Inverse};
 use crate::krylov::{self, Csr, Operator, Solver};
+use crate::sparse_lu::SparseLu;
 
 /// A square sparse system in row form.
 #[derive(Debug, Clone, PartialEq)]
@@ -324,10 +326,8 @@ impl LinearSystem {
             tried.push(r);
             let x = self.solve_deflated(r, timings);
             match x {
-                Ok((v, lu, alpha)) if self.relative_residual(&v) <= RESIDUAL_LIMIT => {
-                    return Ok((v, Factors::Deflated { lu, r, alpha }));
-                }
-                Ok((v, lu, alpha)) => last = Ok((v, Factors::Deflated { lu, r, alpha })),
+                Ok((v, f)) if self.relative_residual(&v) <= RESIDUAL_LIMIT => return Ok((v, f)),
+                Ok(found) => last = Ok(found),
                 Err(e) => last = Err(e),
             }
         }
@@ -336,7 +336,7 @@ impl LinearSystem {
 
     /// Sparse LU of the first `m` rows and columns, plus `shift` added at `(r, r)`.
     fn factor(&self, m: usize, shift: Option<(usize, f64)>) -> Result<SparseLu, Error> {
-        use faer::sparse::{SparseColMat, Triplet};
+        use faer::sparse::Triplet;
         let mut triplets = Vec::with_capacity(self.rows.iter().map(Vec::len).sum::<usize>() + 1);
         for (i, row) in self.rows.iter().take(m).enumerate() {
             triplets.extend(
@@ -348,21 +348,16 @@ impl LinearSystem {
         if let Some((r, alpha)) = shift {
             triplets.push(Triplet::new(r, r, alpha));
         }
-        let a = SparseColMat::<usize, f64>::try_new_from_triplets(m, m, &triplets)
-            .map_err(|e| Error::Solve(format!("cannot build the matrix: {e:?}")))?;
-        a.sp_lu()
-            .map_err(|e| Error::Solve(format!("sparse LU failed (singular matrix?): {e:?}")))
+        SparseLu::factor(m, &triplets).map_err(Error::Solve)
     }
 
     fn solve_plain(&self, timings: &mut SolveTimings) -> Result<(Vec<f64>, Factors), Error> {
-        use faer::prelude::*;
         let n = self.dim();
         let start = Instant::now();
         let lu = self.factor(n, None)?;
         timings.factorisation += start.elapsed();
         let start = Instant::now();
-        let x = lu.solve(Mat::<f64>::from_fn(n, 1, |i, _| self.rhs[i]));
-        let x = (0..n).map(|i| x[(i, 0)]).collect();
+        let x = lu.solve_columns(&[&self.rhs], false).remove(0);
         timings.solve += start.elapsed();
         Ok((x, Factors::Plain(lu)))
     }
@@ -378,7 +373,7 @@ impl LinearSystem {
         &self,
         r: usize,
         timings: &mut SolveTimings,
-    ) -> Result<(Vec<f64>, SparseLu, f64), Error> {
+    ) -> Result<(Vec<f64>, Factors), Error> {
         use faer::prelude::*;
         let m = self.dim() - 1;
         let alpha = self.shift(r);
@@ -391,7 +386,8 @@ impl LinearSystem {
             1 => f64::from(u8::from(i == r)),
             _ => 1.0,
         });
-        let z = lu.solve(rhs);
+        let mut z = rhs;
+        lu.solve_in_place(z.as_mut(), false);
         let sum = |c: usize| (0..m).map(|i| z[(i, c)]).sum::<f64>();
         // (1 − α z_r[r]) p_r + z_1[r] μ = z_f[r]   and   α S(z_r) p_r − S(z_1) μ = −S(z_f).
         let (a11, a12, b1) = (1.0 - alpha * z[(r, 1)], z[(r, 2)], z[(r, 0)]);
@@ -408,148 +404,19 @@ impl LinearSystem {
             .map(|i| z[(i, 0)] + alpha * pr * z[(i, 1)] - mu * z[(i, 2)])
             .collect();
         x.push(mu);
+        let zr = (0..m).map(|i| z[(i, 1)]).collect();
+        let z1 = (0..m).map(|i| z[(i, 2)]).collect();
         timings.solve += start.elapsed();
-        Ok((x, lu, alpha))
+        Ok((
+            x,
+            Factors::Deflated {
+                lu,
+                r,
+                alpha,
+                forward: [zr, z1],
+            },
+        ))
     }
-}
-
-type SparseLu = faer::sparse::linalg::solvers::Lu<usize, f64>;
-
-/// The LU a solve used: of `A` itself, or of `B = A + α e_r e_rᵀ` for the bordered system.
-enum Factors {
-    Plain(SparseLu),
-    Deflated { lu: SparseLu, r: usize, alpha: f64 },
-}
-
-/// Solves with the whole matrix `M` (bordered included) or its transpose, from [`Factors`].
-struct Inverse {
-    factors: Factors,
-    /// Size of `M`.
-    n: usize,
-    /// For the deflated LU: `B⁻¹e_r`, `B⁻¹1`, then `B⁻ᵀe_r`, `B⁻ᵀ1`.
-    columns: [Vec<f64>; 4],
-}
-
-impl Inverse {
-    fn new(system: &LinearSystem, factors: Factors) -> Self {
-        let n = system.dim();
-        let mut columns: [Vec<f64>; 4] = Default::default();
-        if let Factors::Deflated { lu, r, .. } = &factors {
-            let m = n - 1;
-            let unit: Vec<f64> = (0..m).map(|i| f64::from(u8::from(i == *r))).collect();
-            let ones = vec![1.0; m];
-            columns = [
-                lu_solve(lu, &unit, false),
-                lu_solve(lu, &ones, false),
-                lu_solve(lu, &unit, true),
-                lu_solve(lu, &ones, true),
-            ];
-        }
-        Self {
-            factors,
-            n,
-            columns,
-        }
-    }
-
-    /// `M⁻¹b`, or `M⁻ᵀb` if `transpose`.
-    ///
-    /// With `M = [A 1; 1ᵀ 0]` and `B = A + α e_r e_rᵀ` (and `Mᵀ = [Aᵀ 1; 1ᵀ 0]`, `Bᵀ` alike),
-    /// `M [p; μ] = [f; g]` gives `p = B⁻¹f + α p_r B⁻¹e_r − μ B⁻¹1`, and `p_r`, `μ` follow from
-    /// row `r` of that identity and from `1ᵀp = g`.
-    fn apply(&self, b: &[f64], transpose: bool) -> Vec<f64> {
-        match &self.factors {
-            Factors::Plain(lu) => lu_solve(lu, b, transpose),
-            Factors::Deflated { lu, r, alpha } => {
-                let (m, r, alpha) = (self.n - 1, *r, *alpha);
-                let zf = lu_solve(lu, &b[..m], transpose);
-                let k = if transpose { 2 } else { 0 };
-                let (zr, z1) = (&self.columns[k], &self.columns[k + 1]);
-                let sum = |z: &[f64]| z.iter().sum::<f64>();
-                let (a11, a12, b1) = (1.0 - alpha * zr[r], z1[r], zf[r]);
-                let (a21, a22, b2) = (alpha * sum(zr), -sum(z1), b[m] - sum(&zf));
-                let det = a11 * a22 - a12 * a21;
-                let pr = (b1 * a22 - a12 * b2) / det;
-                let mu = (a11 * b2 - a21 * b1) / det;
-                let mut x: Vec<f64> = (0..m)
-                    .map(|i| zf[i] + alpha * pr * zr[i] - mu * z1[i])
-                    .collect();
-                x.push(mu);
-                x
-            }
-        }
-    }
-
-    /// Estimate of `‖M⁻¹‖₁`: Hager's iteration (Hager 1984; Higham 1988, as in LAPACK's
-    /// `xLACN2`) from two starts, the uniform vector `1/n` and the alternating vector
-    /// `x_i = (−1)ⁱ (1 + i/(n − 1))` scaled to `‖x‖₁ = 1`, and Higham's extra estimate
-    /// `2‖M⁻¹x‖₁ / 3n` of the alternating vector; the largest of the three. Each is a lower
-    /// bound of the norm. The second start matters for the bordered matrix, where `M⁻¹` maps
-    /// the uniform start to a nearly constant pressure and the uniform start alone stalls.
-    fn norm1_estimate(&self) -> f64 {
-        let n = self.n;
-        let alt: Vec<f64> = (0..n)
-            .map(|i| {
-                let sign = if i % 2 == 0 { 1.0 } else { -1.0 };
-                sign * (1.0 + i as f64 / (n.max(2) - 1) as f64)
-            })
-            .collect();
-        let alt_norm = norm1(&alt);
-        let extra = 2.0 * norm1(&self.apply(&alt, false)) / (3.0 * n as f64);
-        let uniform = self.hager(vec![1.0 / n as f64; n]);
-        let alternating = self.hager(alt.iter().map(|v| v / alt_norm).collect());
-        uniform.max(alternating).max(extra)
-    }
-
-    /// Hager's iteration from `x` (`‖x‖₁ = 1`): at most five steps `y = M⁻¹x`,
-    /// `z = M⁻ᵀ sign(y)`, moving `x` to the unit vector of the largest `|z_j|`, until the
-    /// estimate `‖y‖₁` stops growing or `‖z‖∞ <= zᵀx` (a local maximum).
-    fn hager(&self, mut x: Vec<f64>) -> f64 {
-        let n = self.n;
-        let mut est = 0.0f64;
-        let mut last = None;
-        for step in 0..5 {
-            let y = self.apply(&x, false);
-            let new = norm1(&y);
-            if step > 0 && new <= est {
-                break;
-            }
-            est = new;
-            let sign: Vec<f64> = y
-                .iter()
-                .map(|v| if *v < 0.0 { -1.0 } else { 1.0 })
-                .collect();
-            let z = self.apply(&sign, true);
-            let (j, zmax) = z.iter().enumerate().fold((0, -1.0), |(bj, bv), (i, v)| {
-                if v.abs() > bv { (i, v.abs()) } else { (bj, bv) }
-            });
-            let ztx: f64 = z.iter().zip(&x).map(|(a, b)| a * b).sum();
-            if zmax <= ztx || last == Some(j) {
-                break;
-            }
-            x = vec![0.0; n];
-            x[j] = 1.0;
-            last = Some(j);
-        }
-        est
-    }
-}
-
-/// `‖v‖₁`.
-fn norm1(v: &[f64]) -> f64 {
-    v.iter().map(|x| x.abs()).sum()
-}
-
-/// `L U x = b` (or the transpose) with one sparse LU.
-fn lu_solve(lu: &SparseLu, b: &[f64], transpose: bool) -> Vec<f64> {
-    use faer::prelude::*;
-    let rhs = Mat::<f64>::from_fn(b.len(), 1, |i, _| b[i]);
-    let x = if transpose {
-        lu.solve_transpose(rhs)
-    } else {
-        lu.solve(rhs)
-    };
-    (0..b.len()).map(|i| x[(i, 0)]).collect()
 }
 
 #[cfg(test)]
