@@ -7,7 +7,7 @@ use bcbench_harness::{
     LoggedRun, Manifest, RunRecord, Shard, Store, merge_shards, read_log, read_runs,
     run_experiment, run_shard,
 };
-use bcbench_sun2023::{EXPERIMENTS, ReproduceOptions, STUDIES};
+use bcbench_sun2023::{EXPERIMENTS, REVIEWER_EXPERIMENTS, ReproduceOptions, STUDIES};
 
 use crate::common::{registry, scratch};
 
@@ -94,11 +94,16 @@ fn report_and_reproduce_read_merged_directories() {
         cache: true,
         threads: Some(2),
     };
-    // Each experiment in two shards sharing results/cache, merged into results/<name>.
+    // Each experiment in two shards sharing results/cache, merged into results/<name>; the
+    // reviewer's studies where the tiny set has them.
     let store = Store::new(options.results.join("cache"));
-    for name in EXPERIMENTS.iter().chain(&STUDIES) {
-        let manifest =
-            Manifest::load(&options.experiments.join(format!("{name}.toml")), &registry).unwrap();
+    let path = |name: &str| options.experiments.join(format!("{name}.toml"));
+    for name in EXPERIMENTS.iter().chain(&STUDIES).chain(
+        REVIEWER_EXPERIMENTS
+            .iter()
+            .filter(|name| path(name).is_file()),
+    ) {
+        let manifest = Manifest::load(&path(name), &registry).unwrap();
         let shards: Vec<PathBuf> = (1..=2)
             .map(|index| {
                 let out = dir.join("shards").join(name).join(index.to_string());

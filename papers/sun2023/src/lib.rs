@@ -15,8 +15,8 @@
 
 pub use figures::{FigureError, FigureFile, LayoutStudy, draw_figures};
 pub use report::{
-    ERROR_TOLERANCE, EXPERIMENTS, ORDER_TOLERANCE, ReportError, ReportFiles, STUDIES, Studies,
-    build_report, report_tables,
+    ERROR_TOLERANCE, EXPERIMENTS, ORDER_TOLERANCE, REVIEWER_EXPERIMENTS, ReportError, ReportFiles,
+    STUDIES, Studies, build_report, report_tables,
 };
 pub use reproduce::{ReproduceOptions, assert_cached_rerun, report, reproduce};
 pub use stats::{

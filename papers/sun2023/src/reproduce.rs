@@ -235,6 +235,8 @@ mod tests {
             registry.code_version(),
             "figures/fig5-convergence.png",
             "## 7. Which wall treatment?",
+            "**The solver does not move Table 1.** Over the 9 cases",
+            "- solver: `iterative:gmres+amg` (iterative runs: at most",
             "tables/treatments-mps.csv",
             "figures/fig-treatments-cost.png",
             "## 8. Beyond the paper",

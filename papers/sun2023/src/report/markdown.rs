@@ -198,6 +198,7 @@ fn parameters(out: &mut String, runs: &[LoggedRun]) {
     for m in methods {
         let _ = writeln!(out, "  - {m}");
     }
+    let _ = writeln!(out, "- {}", solver_line(&ok));
     let _ = writeln!(
         out,
         "- runs: {} ({})\n",
@@ -218,6 +219,31 @@ fn parameters(out: &mut String, runs: &[LoggedRun]) {
 }
 
 /// The headline of the many-seed study: does LRBP beat VPM, and by how much.
+/// The solvers of `runs`, with the largest iteration count and final relative residual
+/// `‖A p − f‖₂ / ‖f‖₂` of the iterative ones.
+fn solver_line(runs: &[&RunRecord]) -> String {
+    let solvers: BTreeSet<&str> = runs.iter().map(|r| r.solver.as_str()).collect();
+    let solvers: Vec<String> = solvers.into_iter().map(|s| format!("`{s}`")).collect();
+    let iterative: Vec<&&RunRecord> = runs.iter().filter(|r| r.iterations.is_some()).collect();
+    let mut line = format!("solver: {}", solvers.join(", "));
+    if !iterative.is_empty() {
+        let its = iterative
+            .iter()
+            .filter_map(|r| r.iterations)
+            .max()
+            .unwrap_or(0);
+        let res = iterative
+            .iter()
+            .filter_map(|r| r.solve_residual)
+            .fold(0.0f64, f64::max);
+        let _ = write!(
+            line,
+            " (iterative runs: at most {its} iterations, final relative residual at most {res:.1e})"
+        );
+    }
+    line
+}
+
 fn lrbp_against_vpm(irr: &[RunRecord], paper_means: &str) -> Option<String> {
     let pick = |b: &str| -> Vec<(u64, f64)> {
         let mut v: Vec<(u64, f64)> = irr

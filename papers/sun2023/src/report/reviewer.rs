@@ -7,7 +7,8 @@
 //! - the sensitivity of LRBP to R/h, h/dr, r_e and the band margin (`sensitivity`,
 //!   `sensitivity-re`);
 //! - the pressure gradient at the wall (`grad_l2`) and the matrices (`cond_est`,
-//!   `symmetric`), per treatment;
+//!   `symmetric`), per treatment, with the LU solves of `conditioning` against the
+//!   convergence study's iterative ones;
 //! - VPM's two dummy rules against the paper's levels (`vpm-dummy`,
 //!   `vpm-dummy-convergence`);
 //! - the pentagon with Dirichlet and mixed data (`polygon-mixed`);
@@ -28,7 +29,8 @@ use crate::tables::{PaperLevels, Reference, ReferenceError};
 use crate::{FigureError, FigureFile, LoggedRun, RunRecord, Status};
 
 /// The experiments of the reviewer's studies, run by `reproduce` after the paper's.
-pub const REVIEWER_EXPERIMENTS: [&str; 8] = [
+pub const REVIEWER_EXPERIMENTS: [&str; 9] = [
+    "conditioning",
     "perturbed-convergence-1",
     "perturbed-convergence-2",
     "perturbed-convergence-3",
@@ -72,6 +74,45 @@ impl Reviewer {
             .map(|v| v.iter().filter(|r| r.status == Status::Ok).collect())
             .unwrap_or_default()
     }
+}
+
+/// The convergence study's errors against the same cases solved by LU (`conditioning`): the
+/// largest relative difference of the L2 error and of the local L2 order, so that a reader
+/// sees the solver does not move Table 1.
+fn solver_agreement(iterative: &[&RunRecord], lu: &[&RunRecord]) -> String {
+    let mut cases = 0;
+    let (mut l2, mut order) = (0.0f64, 0.0f64);
+    let mut solvers = std::collections::BTreeSet::new();
+    for a in iterative {
+        let Some(b) = lu
+            .iter()
+            .find(|b| b.label == a.label && b.n == a.n && b.seed == a.seed)
+        else {
+            continue;
+        };
+        let (Some(x), Some(y)) = (a.l2, b.l2) else {
+            continue;
+        };
+        cases += 1;
+        solvers.insert(a.solver.clone());
+        l2 = l2.max((x / y - 1.0).abs());
+        if let (Some(x), Some(y)) = (a.order_l2, b.order_l2) {
+            order = order.max((x - y).abs());
+        }
+    }
+    if cases == 0 {
+        return "The LU solves of the conditioning study were not run, so the solver's share of \
+                the convergence study's errors is not measured here.\n\n"
+            .into();
+    }
+    let solvers: Vec<String> = solvers.into_iter().collect();
+    format!(
+        "**The solver does not move Table 1.** Over the {cases} cases that both studies solve \
+         (n = 21 … 161), the convergence study's solver ({}) and sparse LU give L2 errors that \
+         differ by at most {l2:.1e} relative, and local L2 orders that differ by at most \
+         {order:.1e}.\n\n",
+        solvers.join(", ")
+    )
 }
 
 /// One point of a mean over seeds: dr, the mean, its 95% bootstrap interval, the runs.
@@ -321,7 +362,7 @@ pub fn figures(
             "beyond-matrix",
             "Conditioning of the assembled matrices (1-norm condition-number estimate)",
             |r| r.cond_est,
-            "Estimated 1-norm condition number (cond_est) of the matrix solved (the bordered one: every problem here is pure Neumann) against dr, per pair: regular particles, and particles perturbed by 0.1 dr (mean over 20 seeds).",
+            "Estimated 1-norm condition number (cond_est) of the matrix solved (the bordered one: every problem here is pure Neumann) against dr, per pair: regular particles (the LU solves of experiments/conditioning.toml, n = 21 … 161), and particles perturbed by 0.1 dr (mean over 20 seeds).",
         ),
     ];
     for (name, title, column, caption) in per_pair {
@@ -336,8 +377,13 @@ pub fn figures(
                 .map(|l| curve(l, &means(runs, l, column)))
                 .collect()
         };
+        let regular = if name == "beyond-matrix" {
+            rev.ok("conditioning")
+        } else {
+            conv_ok.clone()
+        };
         let panels = vec![
-            panel("regular particles", y, curves(&conv_ok)),
+            panel("regular particles", y, curves(&regular)),
             panel("noise 0.1 dr, mean of 20 seeds", y, curves(&noisy)),
         ];
         let lines = Lines {
@@ -596,17 +642,20 @@ pub fn section(
          quadratic to the solved fluid pressures within 3.1 dr (exact for a quadratic field), so \
          it measures the field, not the treatment's own gradient. `cond_est` is Hager's 1-norm \
          estimate of the condition number of the matrix solved (bordered: these problems are \
-         pure Neumann), from the LU of the solve; `symmetric` says whether that matrix is \
-         symmetric to round-off. Regular particles, from the convergence study:\n\n\
+         pure Neumann), from the LU of the solve: the convergence study solves iteratively, so \
+         its cases up to n = 161 are solved again by LU in experiments/conditioning.toml, which \
+         gives `cond_est`. `symmetric` says whether that matrix is symmetric to round-off. \
+         Regular particles:\n\n\
          | method | grad_l2 at n = 41 | at n = 161 | order of grad_l2 | cond_est at n = 41 | at n = 161 | growth of cond_est in 1/dr (fitted exponent) | symmetric |\n\
          |:---|---:|---:|---:|---:|---:|---:|:---|\n",
     );
     let conv_ok: Vec<&RunRecord> = conv.iter().filter(|r| r.status == Status::Ok).collect();
+    let factored = rev.ok("conditioning");
     let mut grad_rows: Vec<(String, Option<f64>)> = Vec::new();
     let mut sym_yes: Vec<String> = Vec::new();
     for l in labels(&conv_ok) {
         let g = means(&conv_ok, &l, |r| r.grad_l2);
-        let c = means(&conv_ok, &l, |r| r.cond_est);
+        let c = means(&factored, &l, |r| r.cond_est);
         let at = |p: &[Mean], n: u64| p.iter().find(|m| m.n == n).map(|m| m.mean);
         let sym: Vec<u64> = conv_ok
             .iter()
@@ -642,6 +691,7 @@ pub fn section(
         );
     }
     out.push('\n');
+    out.push_str(&solver_agreement(&conv_ok, &factored));
     let noisy = rev.ok("perturbed-convergence-1");
     let noisy_grad: Vec<String> = PERTURBED_METHODS
         .iter()
@@ -864,4 +914,42 @@ pub fn section(
         );
     }
     Ok(out)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn run(solver: &str, n: u64, l2: f64, order: Option<f64>) -> RunRecord {
+        RunRecord {
+            label: "MPS-LRBP".into(),
+            solver: solver.into(),
+            n: Some(n),
+            l2: Some(l2),
+            order_l2: order,
+            status: Status::Ok,
+            ..RunRecord::default()
+        }
+    }
+
+    #[test]
+    fn solver_agreement_takes_the_largest_difference_over_shared_cases() {
+        let iterative = [
+            run("iterative:gmres+amg", 21, 1.0e-2 * (1.0 + 3e-11), None),
+            run("iterative:gmres+amg", 41, 2.5e-3, Some(2.0 + 4e-10)),
+            // No LU case at n = 201: left out.
+            run("iterative:gmres+amg", 201, 1.0, Some(9.0)),
+        ];
+        let lu = [
+            run("lu", 21, 1.0e-2, None),
+            run("lu", 41, 2.5e-3, Some(2.0)),
+        ];
+        let it: Vec<&RunRecord> = iterative.iter().collect();
+        let text = solver_agreement(&it, &lu.iter().collect::<Vec<_>>());
+        assert!(text.contains("Over the 2 cases"), "{text}");
+        assert!(text.contains("(iterative:gmres+amg)"), "{text}");
+        assert!(text.contains("at most 3.0e-11 relative"), "{text}");
+        assert!(text.contains("differ by at most 4.0e-10."), "{text}");
+        assert!(solver_agreement(&it, &[]).contains("not run"));
+    }
 }
