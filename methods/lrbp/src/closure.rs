@@ -139,6 +139,28 @@ impl Context<'_> {
         Ok((closure, fraction))
     }
 
+    /// Radius of the balance of a Neumann G row at `anchor`: `g_radius · h` where no other
+    /// piece of the wall comes closer to the anchor, else the distance to the nearest other
+    /// piece, but never less than the D rows' `R` (which an anchor at a vertex keeps).
+    fn g_radius(&self, anchor: Vec2) -> f64 {
+        let h = self.lattice.h();
+        let on = 1e-9 * h;
+        let mut own = 0;
+        let mut other = f64::INFINITY;
+        for piece in self.setup.problem.domain.pieces() {
+            let d = piece.closest(anchor).2;
+            if d <= on {
+                own += 1;
+            } else {
+                other = other.min(d);
+            }
+        }
+        if own >= 2 {
+            return self.radius;
+        }
+        other.clamp(self.radius, self.radius.max(self.params.g_radius * h))
+    }
+
     /// The G row at the node's anchor, on the cell of the D node of its block nearest to
     /// `x_a − g·R·n` (the mean of the rows over tied nodes, so that a symmetric wall gets a
     /// symmetric row). A Neumann row on a single cell carries the Neumann collocation at the
@@ -160,7 +182,11 @@ impl Context<'_> {
         let region = if anchor.dirichlet {
             None
         } else {
-            Some(Region::cut(&problem.domain, anchor.point, self.radius)?)
+            Some(Region::cut(
+                &problem.domain,
+                anchor.point,
+                self.g_radius(anchor.point),
+            )?)
         };
         let h = self.lattice.h();
         let rows: Vec<CellRow> = centres

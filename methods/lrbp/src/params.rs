@@ -29,6 +29,15 @@ pub struct LrbpParams {
     /// for this radius the full-disc balance on a uniform lattice is the fourth-order compact
     /// 9-point stencil.
     pub radius: f64,
+    /// Radius `R_G` of the balance of a Neumann G row, centred at its anchor on the wall, in
+    /// units of `h`; where another piece of the wall is nearer the anchor the radius shrinks
+    /// to that distance, but not below `R` (an anchor on a vertex keeps `R`). Default 1: the
+    /// G row's O(h) truncation on a straight wall is `K(c)·h`, `c` the distance of its cell's
+    /// centre from the wall in units of `h`, and the spread of `K` over the cell offsets that
+    /// `d_inner` allows, which makes the error depend on where the wall cuts the lattice,
+    /// falls from 3.45 at `R_G = R` to 1.95 at `R_G = 1` (0.75 at `4/π`, which costs accuracy
+    /// on coarse grids near corners). See the crate README.
+    pub g_radius: f64,
     /// Where a G row takes its Q2 cell: the D node (of the G node's own 3×3 block) nearest
     /// to `x_a − g_cell_offset · R · n(x_a)`, in units of `R`. Default 0.42 ≈ 4/(3π), the
     /// centroid of a half disc.
@@ -67,6 +76,7 @@ impl Default for LrbpParams {
             band_margin: 0.5,
             d_inner: 0.5,
             radius: (2.0f64 / 3.0).sqrt(),
+            g_radius: 1.0,
             g_cell_offset: 0.42,
             anchor_gap: 0.5,
             min_cell_conditioning: 0.007,
@@ -101,6 +111,7 @@ impl LrbpParams {
         range("band_margin", self.band_margin, 0.0, 4.0, " (units of dr)")?;
         range("d_inner", self.d_inner, 0.05, 0.95, " (units of h)")?;
         range("radius", self.radius, 0.25, 1.5, " (units of h)")?;
+        range("g_radius", self.g_radius, 0.25, 2.0, " (units of h)")?;
         range(
             "g_cell_offset",
             self.g_cell_offset,

@@ -44,9 +44,12 @@ fn max_over_median(e: &[f64]) -> f64 {
 
 #[test]
 fn no_lattice_offset_is_singular_next_to_an_acute_neumann_vertex() {
-    // Without the combination the pole is there: the sweep is not vacuous.
+    // Without the combination the pole is there: the sweep is not vacuous. The pole was
+    // located with every balance of radius R (G rows included); with the wider Neumann G
+    // rows of the default `g_radius` the singular curve of offsets lies elsewhere.
     let off = errors_across_the_pole(LrbpParams {
         min_cell_conditioning: 0.0,
+        g_radius: LrbpParams::default().radius,
         ..Default::default()
     });
     assert!(
