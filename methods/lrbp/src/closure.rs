@@ -141,7 +141,8 @@ impl Context<'_> {
 
     /// Radius of the balance of a Neumann G row at `anchor`: `g_radius · h` where no other
     /// piece of the wall comes closer to the anchor, else the distance to the nearest other
-    /// piece, but never less than the D rows' `R` (which an anchor at a vertex keeps).
+    /// piece, but not less than the D rows' `R` (which an anchor at a vertex keeps); never
+    /// more than `g_radius · h`.
     fn g_radius(&self, anchor: Vec2) -> f64 {
         let h = self.lattice.h();
         let on = 1e-9 * h;
@@ -155,10 +156,11 @@ impl Context<'_> {
                 other = other.min(d);
             }
         }
+        let widest = self.params.g_radius * h;
         if own >= 2 {
-            return self.radius;
+            return widest.min(self.radius);
         }
-        other.clamp(self.radius, self.radius.max(self.params.g_radius * h))
+        widest.min(other.max(self.radius))
     }
 
     /// The G row at the node's anchor, on the cell of the D node of its block nearest to

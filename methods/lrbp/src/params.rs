@@ -31,7 +31,8 @@ pub struct LrbpParams {
     pub radius: f64,
     /// Radius `R_G` of the balance of a Neumann G row, centred at its anchor on the wall, in
     /// units of `h`; where another piece of the wall is nearer the anchor the radius shrinks
-    /// to that distance, but not below `R` (an anchor on a vertex keeps `R`). Default 1: the
+    /// to that distance, but not below `R` (an anchor on a vertex keeps `R`), and it never
+    /// exceeds `g_radius`. Default 1: the
     /// G row's O(h) truncation on a straight wall is `K(c)·h`, `c` the distance of its cell's
     /// centre from the wall in units of `h`, and the spread of `K` over the cell offsets that
     /// `d_inner` allows, which makes the error depend on where the wall cuts the lattice,

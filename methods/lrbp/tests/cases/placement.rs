@@ -89,3 +89,52 @@ fn combined_rows_keep_the_patch_test() {
     assert!(combined >= 1.0, "no cell combined");
     assert!(out.l2 < 1e-8, "relative L2 {:.3e}", out.l2);
 }
+
+/// The L-shape `[0, 2π]² \ [π, 2π]²` with Neumann and Dirichlet walls alternating, over the
+/// 20 seeded offsets of `experiments/placement.toml` at n = 41. With G rows of radius `R`
+/// the offset `[0.971, 0.444]`, which puts the first lattice row just inside the G/D
+/// threshold along the bottom wall, gave 3.82 times the (upper) median error with MPS; the
+/// wider G rows of `g_radius` flatten the truncation's dependence on where the wall cuts
+/// the lattice.
+#[test]
+fn the_error_barely_depends_on_where_the_lattice_cuts_a_straight_wall() {
+    use bcbench_core::SplitMix64;
+    use bcbench_core::testing::l_shape;
+    let domain = l_shape(std::f64::consts::PI);
+    let conditions: Vec<ConditionKind> = (0..domain.pieces().len())
+        .map(|k| {
+            if k % 2 == 0 {
+                ConditionKind::Neumann
+            } else {
+                ConditionKind::Dirichlet
+            }
+        })
+        .collect();
+    let solution =
+        std::sync::Arc::new(Expression::parse("exp(x/3)*sin(y/2) + x^2/7").expect("valid"));
+    let mut rng = SplitMix64::new(1);
+    let offsets: Vec<[f64; 2]> = (0..20)
+        .map(|_| {
+            let fx = rng.next_f64();
+            [fx, rng.next_f64()]
+        })
+        .collect();
+    let lrbp = Lrbp::default();
+    let interiors: [(&str, &dyn bcbench_core::InteriorScheme); 2] =
+        [("MPS", &support::mps()), ("LS", &support::ls())];
+    for (name, interior) in interiors {
+        let errors: Vec<f64> = offsets
+            .iter()
+            .map(|&o| {
+                Case::new(domain.clone(), solution.clone(), &conditions)
+                    .nodes(41)
+                    .offset(o)
+                    .run(&lrbp, interior)
+                    .expect("solves")
+                    .l2
+            })
+            .collect();
+        let ratio = max_over_median(&errors);
+        assert!(ratio <= 3.0, "{name}: max/median {ratio:.2}: {errors:?}");
+    }
+}
