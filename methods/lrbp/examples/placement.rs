@@ -18,7 +18,7 @@ use std::f64::consts::PI;
 use std::sync::Arc;
 
 use bcbench_core::testing::{Case, l_shape, notched_pentagon};
-use bcbench_core::{ConditionKind, ExactSolution, Expression, Plugin, SplitMix64, global_order};
+use bcbench_core::{ConditionKind, ExactSolution, Expression, Plugin, global_order};
 use bcbench_lrbp::Lrbp;
 
 /// One solved offset: its L2 error, the offset and the diagnostics.
@@ -38,27 +38,13 @@ fn main() {
     let pieces = domain.pieces().len();
     let conditions: Vec<ConditionKind> = match bc {
         "neumann" => vec![ConditionKind::Neumann],
-        "mixed" => (0..pieces)
-            .map(|k| {
-                if k % 2 == 0 {
-                    ConditionKind::Neumann
-                } else {
-                    ConditionKind::Dirichlet
-                }
-            })
-            .collect(),
+        "mixed" => support::alternating_conditions(pieces),
         other => panic!("unknown condition {other}"),
     };
     let interior = support::scheme(scheme);
     let lrbp = Lrbp::from_params(params).expect("valid parameters");
     let solution = Arc::new(Expression::parse("exp(x/3)*sin(y/2) + x^2/7").expect("valid"));
-    let mut rng = SplitMix64::new(1);
-    let offsets: Vec<[f64; 2]> = (0..20)
-        .map(|_| {
-            let fx = rng.next_f64();
-            [fx, rng.next_f64()]
-        })
-        .collect();
+    let offsets = support::seeded_offsets(20, 1);
     let mut drs = Vec::new();
     let mut medians = Vec::new();
     for &n in &ns {

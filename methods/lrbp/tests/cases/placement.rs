@@ -98,27 +98,12 @@ fn combined_rows_keep_the_patch_test() {
 /// the lattice.
 #[test]
 fn the_error_barely_depends_on_where_the_lattice_cuts_a_straight_wall() {
-    use bcbench_core::SplitMix64;
     use bcbench_core::testing::l_shape;
     let domain = l_shape(std::f64::consts::PI);
-    let conditions: Vec<ConditionKind> = (0..domain.pieces().len())
-        .map(|k| {
-            if k % 2 == 0 {
-                ConditionKind::Neumann
-            } else {
-                ConditionKind::Dirichlet
-            }
-        })
-        .collect();
+    let conditions = support::alternating_conditions(domain.pieces().len());
     let solution =
         std::sync::Arc::new(Expression::parse("exp(x/3)*sin(y/2) + x^2/7").expect("valid"));
-    let mut rng = SplitMix64::new(1);
-    let offsets: Vec<[f64; 2]> = (0..20)
-        .map(|_| {
-            let fx = rng.next_f64();
-            [fx, rng.next_f64()]
-        })
-        .collect();
+    let offsets = support::seeded_offsets(20, 1);
     let lrbp = Lrbp::default();
     let interiors: [(&str, &dyn bcbench_core::InteriorScheme); 2] =
         [("MPS", &support::mps()), ("LS", &support::ls())];

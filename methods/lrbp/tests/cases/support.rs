@@ -55,3 +55,30 @@ pub fn example_args(
         serde_json::from_value(serde_json::Value::Object(overrides)).expect("valid parameters");
     (ns, params)
 }
+
+/// The lattice offsets of `experiments/placement.toml` (`offset = { random = 20, seed = 1 }`):
+/// `count` points of `[0, 1)²` from the seeded generator, x then y.
+pub fn seeded_offsets(count: usize, seed: u64) -> Vec<[f64; 2]> {
+    let mut rng = bcbench_core::SplitMix64::new(seed);
+    (0..count)
+        .map(|_| {
+            let fx = rng.next_f64();
+            [fx, rng.next_f64()]
+        })
+        .collect()
+}
+
+/// Mixed data on a domain of `pieces` pieces: Neumann on the even pieces, Dirichlet on the
+/// odd ones.
+pub fn alternating_conditions(pieces: usize) -> Vec<bcbench_core::ConditionKind> {
+    use bcbench_core::ConditionKind;
+    (0..pieces)
+        .map(|k| {
+            if k % 2 == 0 {
+                ConditionKind::Neumann
+            } else {
+                ConditionKind::Dirichlet
+            }
+        })
+        .collect()
+}
