@@ -9,7 +9,8 @@
 //!
 //! Prints, per grid, the median L2 error over the offsets, the max/median ratio and the worst
 //! offset with its diagnostics; then the order of the median. `KEY=VALUE` arguments override
-//! [`bcbench_lrbp::LrbpParams`] fields (JSON values).
+//! [`bcbench_lrbp::LrbpParams`] fields (JSON values). `PLACEMENT_SEED=k` draws the offsets
+//! from seed `k` instead of 1; `PLACEMENT_VERBOSE=1` prints every offset and the worst case.
 
 #[path = "../tests/cases/support.rs"]
 mod support;
@@ -44,7 +45,13 @@ fn main() {
     let interior = support::scheme(scheme);
     let lrbp = Lrbp::from_params(params).expect("valid parameters");
     let solution = Arc::new(Expression::parse("exp(x/3)*sin(y/2) + x^2/7").expect("valid"));
-    let offsets = support::seeded_offsets(20, 1);
+    let offsets = support::seeded_offsets(
+        20,
+        std::env::var("PLACEMENT_SEED")
+            .ok()
+            .and_then(|s| s.parse().ok())
+            .unwrap_or(1),
+    );
     let mut drs = Vec::new();
     let mut medians = Vec::new();
     for &n in &ns {
