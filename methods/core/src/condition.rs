@@ -9,7 +9,7 @@
 //! steps of one forward and one transposed two-column solve. A two-column triangular solve
 //! reads the factors once, which is most of its cost.
 
-use crate::linsolve::LinearSystem;
+use crate::linsolve::{LinearSystem, undeflate};
 use crate::sparse_lu::SparseLu;
 
 /// The LU a solve used: of `A` itself, or of `B = A + α e_r e_rᵀ` for the bordered system.
@@ -65,11 +65,9 @@ impl Inverse {
         self.apply_many(&[b.to_vec()], transpose).remove(0)
     }
 
-    /// `M⁻¹b` (or `M⁻ᵀb` if `transpose`) for every `b` of `bs`, in one multi-column solve.
-    ///
-    /// With `M = [A 1; 1ᵀ 0]` and `B = A + α e_r e_rᵀ` (and `Mᵀ = [Aᵀ 1; 1ᵀ 0]`, `Bᵀ` alike),
-    /// `M [p; μ] = [f; g]` gives `p = B⁻¹f + α p_r B⁻¹e_r − μ B⁻¹1`, and `p_r`, `μ` follow from
-    /// row `r` of that identity and from `1ᵀp = g`.
+    /// `M⁻¹b` (or `M⁻ᵀb` if `transpose`) for every `b` of `bs`, in one multi-column solve;
+    /// for the bordered matrix through [`undeflate`], with `Mᵀ = [Aᵀ 1; 1ᵀ 0]` undeflated by
+    /// the columns of `Bᵀ`.
     fn apply_many(&self, bs: &[Vec<f64>], transpose: bool) -> Vec<Vec<f64>> {
         match &self.factors {
             Factors::Plain(lu) => {
@@ -82,24 +80,16 @@ impl Inverse {
                 alpha,
                 forward,
             } => {
-                let (m, r, alpha) = (self.n - 1, *r, *alpha);
+                let m = self.n - 1;
                 let cols: Vec<&[f64]> = bs.iter().map(|b| &b[..m]).collect();
                 let zs = lu.solve_columns(&cols, transpose);
                 let [zr, z1] = if transpose { &self.transposed } else { forward };
-                let sum = |z: &[f64]| z.iter().sum::<f64>();
-                let (a11, a12, a21, a22) = (1.0 - alpha * zr[r], z1[r], alpha * sum(zr), -sum(z1));
-                let det = a11 * a22 - a12 * a21;
-                zs.into_iter()
+                zs.iter()
                     .zip(bs)
                     .map(|(zf, b)| {
-                        let (b1, b2) = (zf[r], b[m] - sum(&zf));
-                        let pr = (b1 * a22 - a12 * b2) / det;
-                        let mu = (a11 * b2 - a21 * b1) / det;
-                        let mut x: Vec<f64> = (0..m)
-                            .map(|i| zf[i] + alpha * pr * zr[i] - mu * z1[i])
-                            .collect();
-                        x.push(mu);
-                        x
+                        // The solve succeeded, so the 2×2 system is regular.
+                        undeflate(zf, zr, z1, *r, *alpha, b[m])
+                            .unwrap_or_else(|| vec![f64::NAN; m + 1])
                     })
                     .collect()
             }

@@ -388,24 +388,13 @@ impl LinearSystem {
         });
         let mut z = rhs;
         lu.solve_in_place(z.as_mut(), false);
-        let sum = |c: usize| (0..m).map(|i| z[(i, c)]).sum::<f64>();
-        // (1 − α z_r[r]) p_r + z_1[r] μ = z_f[r]   and   α S(z_r) p_r − S(z_1) μ = −S(z_f).
-        let (a11, a12, b1) = (1.0 - alpha * z[(r, 1)], z[(r, 2)], z[(r, 0)]);
-        let (a21, a22, b2) = (alpha * sum(1), -sum(2), -sum(0));
-        let det = a11 * a22 - a12 * a21;
-        if det == 0.0 || det.is_nan() {
-            return Err(Error::Solve(
+        let column = |c: usize| -> Vec<f64> { (0..m).map(|i| z[(i, c)]).collect() };
+        let (zf, zr, z1) = (column(0), column(1), column(2));
+        let x = undeflate(&zf, &zr, &z1, r, alpha, 0.0).ok_or_else(|| {
+            Error::Solve(
                 "the pure-Neumann system is singular: its null space is not the constants".into(),
-            ));
-        }
-        let pr = (b1 * a22 - a12 * b2) / det;
-        let mu = (a11 * b2 - a21 * b1) / det;
-        let mut x: Vec<f64> = (0..m)
-            .map(|i| z[(i, 0)] + alpha * pr * z[(i, 1)] - mu * z[(i, 2)])
-            .collect();
-        x.push(mu);
-        let zr = (0..m).map(|i| z[(i, 1)]).collect();
-        let z1 = (0..m).map(|i| z[(i, 2)]).collect();
+            )
+        })?;
         timings.solve += start.elapsed();
         Ok((
             x,
@@ -417,6 +406,35 @@ impl LinearSystem {
             },
         ))
     }
+}
+
+/// The bordered solution `[p; μ]` of `[A 1; 1ᵀ 0] [p; μ] = [f; g]` (or of its transpose)
+/// from three solves with `B = A + α e_r e_rᵀ` (or `Bᵀ`): `z_f = B⁻¹f`, `z_r = B⁻¹e_r`,
+/// `z_1 = B⁻¹1`. From `p = z_f + α p_r z_r − μ z_1`, row `r` and `1ᵀp = g` give the 2×2
+/// system `(1 − α z_r[r]) p_r + z_1[r] μ = z_f[r]`, `α S(z_r) p_r − S(z_1) μ = g − S(z_f)`
+/// (`S` the sum of the entries). `None` when that system is singular.
+pub(crate) fn undeflate(
+    zf: &[f64],
+    zr: &[f64],
+    z1: &[f64],
+    r: usize,
+    alpha: f64,
+    g: f64,
+) -> Option<Vec<f64>> {
+    let sum = |z: &[f64]| z.iter().sum::<f64>();
+    let (a11, a12, b1) = (1.0 - alpha * zr[r], z1[r], zf[r]);
+    let (a21, a22, b2) = (alpha * sum(zr), -sum(z1), g - sum(zf));
+    let det = a11 * a22 - a12 * a21;
+    if det == 0.0 || det.is_nan() {
+        return None;
+    }
+    let pr = (b1 * a22 - a12 * b2) / det;
+    let mu = (a11 * b2 - a21 * b1) / det;
+    let mut x: Vec<f64> = (0..zf.len())
+        .map(|i| zf[i] + alpha * pr * zr[i] - mu * z1[i])
+        .collect();
+    x.push(mu);
+    Some(x)
 }
 
 #[cfg(test)]
