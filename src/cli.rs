@@ -207,9 +207,14 @@ pub fn execute(cli: &Cli, out: &mut dyn Write) -> Result<(), Error> {
         Command::Methods => {
             for (kind, info) in registry.plugins() {
                 write!(out, "{kind:<9} {:<10} {}", info.name, info.summary)?;
-                if kind == PluginKind::Boundary {
-                    let layout = registry.natural_layout(info.name);
-                    write!(out, " [natural layout: {}]", layout.as_str())?;
+                if kind == PluginKind::Boundary
+                    && let Some((layout, source)) = registry.natural_placement(info.name)
+                {
+                    write!(
+                        out,
+                        " [natural layout: {}; source: {source}]",
+                        layout.as_str()
+                    )?;
                 }
                 writeln!(out)?;
             }

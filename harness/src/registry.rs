@@ -249,9 +249,24 @@ impl Registry {
     /// ([`bcbench_core::Capabilities::natural_layout`]); the default layout when it is not
     /// registered or not buildable with default parameters (a run then reports why).
     pub fn natural_layout(&self, boundary: &str) -> bcbench_core::Layout {
-        self.build_boundary(boundary, &toml::Table::new())
-            .map(|b| b.plugin.capabilities().natural_layout)
+        self.natural_placement(boundary)
+            .map(|(layout, _)| layout)
             .unwrap_or_default()
+    }
+
+    /// The natural layout of the boundary treatment `boundary` and the source it cites for
+    /// it ([`bcbench_core::Capabilities::layout_source`]); `None` when it is not registered
+    /// or not buildable with default parameters.
+    pub fn natural_placement(
+        &self,
+        boundary: &str,
+    ) -> Option<(bcbench_core::Layout, &'static str)> {
+        self.build_boundary(boundary, &toml::Table::new())
+            .ok()
+            .map(|b| {
+                let caps = b.plugin.capabilities();
+                (caps.natural_layout, caps.layout_source)
+            })
     }
 
     /// Registers a boundary treatment under `P::INFO.name`.
@@ -487,6 +502,9 @@ mod tests {
     struct Wall;
 
     impl BoundaryTreatment for Wall {
+        fn capabilities(&self) -> bcbench_core::Capabilities {
+            bcbench_core::Capabilities::all(bcbench_core::Layout::VertexCentred, "test stub")
+        }
         fn discretise(&self, _: &Setup<'_>) -> Result<Discretisation, Error> {
             Ok(Discretisation::default())
         }

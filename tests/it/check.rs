@@ -109,7 +109,7 @@ impl BoundaryTreatment for Picky {
     fn capabilities(&self) -> Capabilities {
         Capabilities {
             dirichlet: false,
-            ..Capabilities::default()
+            ..self.0.capabilities()
         }
     }
     fn discretise(&self, setup: &Setup<'_>) -> Result<Discretisation, Error> {

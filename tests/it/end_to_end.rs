@@ -206,13 +206,29 @@ fn cli_run_writes_the_default_tables_and_prints_the_summary() {
             .any(|l| l.starts_with("boundary") && l.contains("vpm")),
         "{text}"
     );
-    // Every boundary treatment shows the layout it declares natural.
+    // Every boundary treatment shows the layout it declares natural, with its source.
+    let boundary: Vec<&str> = text.lines().filter(|l| l.starts_with("boundary")).collect();
     assert!(
-        text.lines()
-            .any(|l| l.starts_with("boundary mirror")
-                && l.ends_with("[natural layout: cell-centred]")),
+        boundary
+            .iter()
+            .all(|l| l.contains("[natural layout: ") && l.contains("; source: ")),
         "{text}"
     );
+    for (name, layout) in [
+        ("mirror", "cell-centred"),
+        ("adami", "cell-centred"),
+        ("mdbc", "cell-centred"),
+        ("ghost", "cell-centred"),
+        ("vpm", "vertex-centred"),
+        ("lrbp", "vertex-centred"),
+    ] {
+        let prefix = format!("boundary {name:<10}");
+        assert!(
+            boundary.iter().any(|l| l.starts_with(&prefix)
+                && l.contains(&format!("[natural layout: {layout}; source: "))),
+            "{name}: {text}"
+        );
+    }
     assert!(
         text.lines()
             .any(|l| l.starts_with("interior") && l.contains("mps")),

@@ -10,6 +10,9 @@ use crate::common::{box_manifest, manifest, manifest_text, methods, problem, reg
 struct Broken;
 
 impl BoundaryTreatment for Broken {
+    fn capabilities(&self) -> bcbench_core::Capabilities {
+        bcbench_core::Capabilities::all(bcbench_core::Layout::VertexCentred, "test stub")
+    }
     fn discretise(&self, setup: &Setup<'_>) -> Result<Discretisation, Error> {
         let missing = NodeRef::Fluid(setup.particles.len() + 7);
         Ok(Discretisation {
@@ -29,6 +32,9 @@ bcbench_core::validated_plugin!(Broken {
 struct Panicky;
 
 impl BoundaryTreatment for Panicky {
+    fn capabilities(&self) -> bcbench_core::Capabilities {
+        bcbench_core::Capabilities::all(bcbench_core::Layout::VertexCentred, "test stub")
+    }
     fn discretise(&self, setup: &Setup<'_>) -> Result<Discretisation, Error> {
         if setup.particles.len() > 100 {
             panic!("deliberate failure at {} particles", setup.particles.len());

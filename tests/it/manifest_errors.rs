@@ -194,6 +194,9 @@ struct TunedParams {
 }
 
 impl bcbench_core::BoundaryTreatment for Tuned {
+    fn capabilities(&self) -> bcbench_core::Capabilities {
+        bcbench_core::Capabilities::all(bcbench_core::Layout::VertexCentred, "test stub")
+    }
     fn discretise(
         &self,
         _: &bcbench_core::Setup<'_>,

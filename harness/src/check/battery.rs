@@ -19,8 +19,9 @@
 //! condition ([`Battery::seeds`] perturbed layouts at [`Battery::robustness_nodes`]).
 //!
 //! Each treatment runs on the lattice layout it declares as natural
-//! ([`bcbench_core::Capabilities::natural_layout`]): vertex-centred by default, cell-centred
-//! for mirror particles, which are built for a wall half a spacing outside the first row.
+//! ([`bcbench_core::Capabilities::natural_layout`], which every treatment states, with its
+//! source): vertex-centred for the paper's treatments (LRBP, VPM), cell-centred for those whose
+//! sources put the wall half a spacing outside the first row (mirror, adami, mdbc, ghost).
 //!
 //! # note
 //! The default resolutions are chosen for time, not for asymptotics: the pure-Neumann solve

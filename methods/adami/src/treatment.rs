@@ -1,8 +1,8 @@
 //! Dummy particles with Adami's pressure: a kernel average of extrapolated fluid pressures.
 
 use bcbench_core::{
-    Affine, BoundaryTreatment, Capabilities, CellList, Discretisation, Error, Ghost, Plugin, Setup,
-    Vec2,
+    Affine, BoundaryTreatment, Capabilities, CellList, Discretisation, Error, Ghost, Layout,
+    Plugin, Setup, Vec2,
 };
 
 use crate::AdamiParams;
@@ -42,11 +42,15 @@ fn extrapolated_average(
     Some(w.affine(1.0, constant))
 }
 
+/// Where Adami et al. place the fluid, as `bcbench methods` prints it.
+const ADAMI_PLACEMENT: &str = "Adami et al. 2012, Sec. 6 (hydrostatic tank): fluid dx/2 from the wall; PySPH pysph/examples/hydrostatic_tank.py";
+
 impl BoundaryTreatment for Adami {
     fn capabilities(&self) -> Capabilities {
         // Concave corners are untested: the mirror rules and the dummy averages near a notch
-        // have not been measured, so they are not declared.
-        Capabilities::CONVEX
+        // have not been measured, so they are not declared. The placement is the one of the
+        // paper's hydrostatic tank as PySPH ships it (see the README, "Placement").
+        Capabilities::convex(Layout::CellCentred, ADAMI_PLACEMENT)
     }
 
     fn discretise(&self, setup: &Setup<'_>) -> Result<Discretisation, Error> {

@@ -5,7 +5,7 @@ use bcbench_adami::{Adami, AdamiParams};
 use bcbench_core::testing::{
     Case, WallStudy, exp_sin, paper_box, paper_shapes, paper_triangle, with_defaults,
 };
-use bcbench_core::{BoundaryTreatment, Capabilities, ConditionKind};
+use bcbench_core::{BoundaryTreatment, Capabilities, ConditionKind, Layout};
 use bcbench_ls::LeastSquares;
 use bcbench_mps::Mps;
 use bcbench_wall_sites::testing::linear;
@@ -40,7 +40,10 @@ fn params_have_defaults_and_ranges() {
         "depth",
         [0.0, -1.0, 3.5, f64::NAN].map(|bad| AdamiParams { support: bad }),
     );
-    assert_eq!(study().treatment.capabilities(), Capabilities::CONVEX);
+    let caps = study().treatment.capabilities();
+    let source = caps.layout_source;
+    assert_eq!(caps, Capabilities::convex(Layout::CellCentred, source));
+    assert!(source.contains("PySPH"), "{source}");
 }
 
 /// Eq. 27 knows only the normal part of `∇p` on a piece (the whole gradient at a vertex), so

@@ -15,8 +15,35 @@ pub struct PluginInfo {
     pub reference: &'static str,
 }
 
-/// What a boundary treatment can handle. The harness skips (and reports) a case whose problem
-/// needs something the treatment does not declare.
+/// What a boundary treatment can handle, and where its authors place the fluid relative to
+/// the wall. The harness skips (and reports) a case whose problem needs something the
+/// treatment does not declare.
+///
+/// There is no default: [`Capabilities::all`] and [`Capabilities::convex`] take the natural
+/// layout and its source, so a treatment that does not state where its method puts the
+/// fluid does not compile:
+///
+/// ```compile_fail
+/// // No natural layout: the struct literal misses `natural_layout` and `layout_source`.
+/// let c = bcbench_core::Capabilities {
+///     neumann: true,
+///     dirichlet: true,
+///     curved: true,
+///     concave_corners: true,
+///     irregular_particles: true,
+/// };
+/// ```
+///
+/// ```compile_fail
+/// // No inherited capabilities either: `capabilities` is a required method.
+/// use bcbench_core::{BoundaryTreatment, Discretisation, Error, Setup};
+/// struct Wall;
+/// impl BoundaryTreatment for Wall {
+///     fn discretise(&self, _: &Setup<'_>) -> Result<Discretisation, Error> {
+///         Ok(Discretisation::default())
+///     }
+/// }
+/// ```
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct Capabilities {
     /// Neumann pieces.
@@ -29,36 +56,38 @@ pub struct Capabilities {
     pub concave_corners: bool,
     /// Irregular (perturbed) fluid particles.
     pub irregular_particles: bool,
-    /// The lattice layout the treatment is designed for: where the conformance battery runs
-    /// it. Every treatment must also run on the other layout (or decline a case with
-    /// [`Error::Unsupported`]). Default [`Layout::VertexCentred`].
+    /// The lattice layout the treatment's method is published with: where the conformance
+    /// battery runs it. Every treatment must also run on the other layout (or decline a case
+    /// with [`Error::Unsupported`]).
     pub natural_layout: Layout,
-}
-
-impl Default for Capabilities {
-    /// [`Capabilities::ALL`].
-    fn default() -> Self {
-        Self::ALL
-    }
+    /// Where the method's sources place the fluid relative to the wall (paper, figure or
+    /// equation, and the example of the code that ships it), in one short line: what
+    /// `bcbench methods` prints beside the layout.
+    pub layout_source: &'static str,
 }
 
 impl Capabilities {
-    /// Every capability.
-    pub const ALL: Self = Self {
-        neumann: true,
-        dirichlet: true,
-        curved: true,
-        concave_corners: true,
-        irregular_particles: true,
-        natural_layout: Layout::VertexCentred,
-    };
+    /// Every capability, on the natural layout `natural_layout` that `layout_source` cites.
+    pub const fn all(natural_layout: Layout, layout_source: &'static str) -> Self {
+        Self {
+            neumann: true,
+            dirichlet: true,
+            curved: true,
+            concave_corners: true,
+            irregular_particles: true,
+            natural_layout,
+            layout_source,
+        }
+    }
 
     /// Every capability but concave corners: what a treatment declares whose mirror rules
     /// near a notch have not been measured.
-    pub const CONVEX: Self = Self {
-        concave_corners: false,
-        ..Self::ALL
-    };
+    pub const fn convex(natural_layout: Layout, layout_source: &'static str) -> Self {
+        Self {
+            concave_corners: false,
+            ..Self::all(natural_layout, layout_source)
+        }
+    }
 
     /// What `problem`, laid with particles perturbed by `noise · dr`, needs that these
     /// capabilities do not declare, as phrases for a message (`"curved pieces"`, …); empty
@@ -148,6 +177,9 @@ pub fn check_param(
 ///     reference: "none",
 /// });
 /// # impl BoundaryTreatment for Wall {
+/// #     fn capabilities(&self) -> bcbench_core::Capabilities {
+/// #         bcbench_core::Capabilities::all(bcbench_core::Layout::VertexCentred, "none")
+/// #     }
 /// #     fn discretise(&self, _: &Setup<'_>) -> Result<Discretisation, Error> {
 /// #         Ok(Discretisation::default())
 /// #     }
@@ -193,7 +225,7 @@ macro_rules! validated_plugin {
 /// Discretisation, Error>` (the treatment is passed in, as `self` cannot be).
 ///
 /// ```
-/// # use bcbench_core::{Capabilities, Discretisation, Error};
+/// # use bcbench_core::{Capabilities, Discretisation, Error, Layout};
 /// #[derive(Debug, Default, serde::Serialize, serde::Deserialize)]
 /// pub struct WallParams {
 ///     pub depth: f64,
@@ -210,12 +242,13 @@ macro_rules! validated_plugin {
 ///     name: "wall",
 ///     summary: "a wall",
 ///     reference: "none",
-///     capabilities: Capabilities::CONVEX,
+///     capabilities: Capabilities::convex(Layout::CellCentred, "a wall half a spacing out"),
 ///     discretise: |_wall: &Self, _setup| Ok(Discretisation::default()),
 /// });
 /// use bcbench_core::{BoundaryTreatment, Plugin};
 /// let wall = Wall::from_params(WallParams::default()).unwrap();
-/// assert_eq!(wall.capabilities(), Capabilities::CONVEX);
+/// assert_eq!(wall.capabilities().natural_layout, Layout::CellCentred);
+/// assert!(!wall.capabilities().concave_corners);
 /// assert!(Wall::from_params(WallParams { depth: 2.0 }).is_err());
 /// ```
 #[macro_export]

@@ -136,13 +136,12 @@ pub struct Setup<'a> {
 
 /// A wall boundary treatment.
 ///
-/// One required method: [`BoundaryTreatment::discretise`]. Declare what you support with
-/// [`BoundaryTreatment::capabilities`] (default: everything).
+/// Two required methods: [`BoundaryTreatment::capabilities`], what the treatment supports and
+/// its natural layout (no default: a treatment states where its method places the fluid), and
+/// [`BoundaryTreatment::discretise`].
 pub trait BoundaryTreatment: Send + Sync {
-    /// What the treatment supports.
-    fn capabilities(&self) -> Capabilities {
-        Capabilities::default()
-    }
+    /// What the treatment supports, and its natural layout with the source for it.
+    fn capabilities(&self) -> Capabilities;
 
     /// Builds the treatment's contribution for one case.
     fn discretise(&self, setup: &Setup<'_>) -> Result<Discretisation, Error>;

@@ -86,6 +86,9 @@ impl Stencil for LeastSquares {
 struct WallNodes;
 
 impl BoundaryTreatment for WallNodes {
+    fn capabilities(&self) -> bcbench_core::Capabilities {
+        bcbench_core::Capabilities::all(bcbench_core::Layout::VertexCentred, "test stub")
+    }
     fn discretise(&self, setup: &Setup<'_>) -> Result<Discretisation, Error> {
         let problem = setup.problem;
         let n = problem.domain.pieces().len();

@@ -52,6 +52,9 @@ struct Walls {
 }
 
 impl BoundaryTreatment for Walls {
+    fn capabilities(&self) -> bcbench_core::Capabilities {
+        bcbench_core::Capabilities::all(bcbench_core::Layout::VertexCentred, "test stub")
+    }
     fn discretise(&self, setup: &Setup<'_>) -> Result<Discretisation, Error> {
         let mut d = Discretisation::default();
         for (k, b) in setup
@@ -135,6 +138,9 @@ fn five_point_with_dirichlet_walls_is_exact_for_quadratics() {
 struct MirrorGhosts;
 
 impl BoundaryTreatment for MirrorGhosts {
+    fn capabilities(&self) -> bcbench_core::Capabilities {
+        bcbench_core::Capabilities::all(bcbench_core::Layout::VertexCentred, "test stub")
+    }
     fn discretise(&self, setup: &Setup<'_>) -> Result<Discretisation, Error> {
         let mut d = Discretisation::default();
         let dom = &setup.problem.domain;
@@ -240,6 +246,9 @@ fn a_missing_closure_gives_a_stencil_error_not_a_panic() {
 struct NoWalls;
 
 impl BoundaryTreatment for NoWalls {
+    fn capabilities(&self) -> bcbench_core::Capabilities {
+        bcbench_core::Capabilities::all(bcbench_core::Layout::VertexCentred, "test stub")
+    }
     fn discretise(&self, _: &Setup<'_>) -> Result<Discretisation, Error> {
         Ok(Discretisation::default())
     }

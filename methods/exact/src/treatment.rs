@@ -1,7 +1,8 @@
 //! The registered treatment `"exact"`.
 
 use bcbench_core::{
-    Affine, BoundaryTreatment, Discretisation, Error, Ghost, Setup, SolutionError, check_param,
+    Affine, BoundaryTreatment, Capabilities, Discretisation, Error, Ghost, Layout, Setup,
+    SolutionError, check_param,
 };
 
 /// Parameters, as written in a manifest (every field optional).
@@ -40,6 +41,15 @@ bcbench_core::validated_plugin!(Exact(ExactParams) {
 });
 
 impl BoundaryTreatment for Exact {
+    /// Everything. It models no wall, so its layout is the paper's (Sun et al. 2023, Fig. 4),
+    /// where the comparisons it is the floor of are run.
+    fn capabilities(&self) -> Capabilities {
+        Capabilities::all(
+            Layout::VertexCentred,
+            "no wall model; the paper's lattice (Sun et al. 2023, Fig. 4), where its floor is compared",
+        )
+    }
+
     fn discretise(&self, setup: &Setup<'_>) -> Result<Discretisation, Error> {
         let problem = setup.problem;
         let domain = &problem.domain;

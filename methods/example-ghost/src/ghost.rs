@@ -19,8 +19,8 @@
 use std::ops::Bound::{Excluded, Included};
 
 use bcbench_core::{
-    Affine, BoundaryProbe, BoundaryTreatment, Capabilities, Discretisation, Error, Ghost, NodeRef,
-    Plugin, Setup, check_param,
+    Affine, BoundaryProbe, BoundaryTreatment, Capabilities, Discretisation, Error, Ghost, Layout,
+    NodeRef, Plugin, Setup, check_param,
 };
 
 /// Parameters, as written in a manifest (every field optional).
@@ -67,10 +67,15 @@ bcbench_core::validated_plugin!(ZeroGradientGhost(ZeroGradientParams) {
 impl BoundaryTreatment for ZeroGradientGhost {
     fn capabilities(&self) -> Capabilities {
         // The harness skips, and reports, any case that needs an undeclared capability.
+        // There is no default layout: every treatment says where its method puts the fluid.
+        // This example runs on the paper's lattice, the first row a spacing from the wall.
         Capabilities {
             dirichlet: false,
             concave_corners: false,
-            ..Capabilities::default()
+            ..Capabilities::all(
+                Layout::VertexCentred,
+                "walkthrough example on the paper's lattice (Sun et al. 2023, Fig. 4)",
+            )
         }
     }
 

@@ -1,6 +1,7 @@
 //! Tuning parameters of the fixed ghost particles.
 
 use bcbench_core::Error;
+use bcbench_wall_sites::Plane;
 use bcbench_wall_sites::fit::check_fit_params;
 
 /// Parameters of [`crate::FixedGhost`], as written in a manifest (every field optional).
@@ -16,13 +17,19 @@ pub struct FixedGhostParams {
     /// (`Unsupported`, naming the point). Default 1e-10: the paper's shapes stay above 1e-3,
     /// so only degenerate (collinear) neighbourhoods are caught. Must lie in [0, 1).
     pub min_rcond: f64,
-    /// Inward shift of the plane the Neumann interpolation points are mirrored across, in
-    /// units of `dr`. Default 0.5: the lattice puts no fluid particle on a lattice-aligned
-    /// wall, so the ghosts on the wall (`s = 0`) and the first fluid row (`s = dr`) are the
-    /// two layers that the fixed-ghost wall separates, half a spacing from each. Must lie in
-    /// [0, 1]; at 0 a ghost on the wall interpolates at itself and carries no Neumann datum
-    /// (see the README).
-    pub plane: f64,
+    /// Where the plane the Neumann interpolation points are mirrored across lies: `"auto"` (the
+    /// default) or an inward shift of the wall in units of `dr`, in [0, 1]. `"auto"` is the
+    /// wall itself, where it lies relative to the lattice, with the smallest image distance
+    /// `min_image`: on the cell-centred layout (the wall half a spacing outside the first
+    /// row) every site is mirrored across the true wall. A fixed shift moves the line for
+    /// every site; 0.5 was the rule before the plane followed the layout, and at 0 a site on
+    /// the wall is its own image and carries no Neumann datum (see the README).
+    pub plane: Plane,
+    /// With `plane = "auto"`, no site comes closer than `min_image · dr` to its Neumann
+    /// interpolation point: a site nearer the wall than `min_image · dr / 2` (or inside Ω) has its
+    /// point moved along the normal to that distance. Default 1: a site on a vertex-centred
+    /// wall row then interpolates at the first fluid row. Must lie in (0, 2].
+    pub min_image: f64,
 }
 
 impl Default for FixedGhostParams {
@@ -30,7 +37,8 @@ impl Default for FixedGhostParams {
         Self {
             support: 1.25,
             min_rcond: 1e-10,
-            plane: 0.5,
+            plane: Plane::Auto,
+            min_image: 1.0,
         }
     }
 }
@@ -38,6 +46,6 @@ impl Default for FixedGhostParams {
 impl FixedGhostParams {
     /// Checks the ranges.
     pub fn validate(&self) -> Result<(), Error> {
-        check_fit_params(self.support, self.min_rcond, self.plane)
+        check_fit_params(self.support, self.min_rcond, &self.plane, self.min_image)
     }
 }

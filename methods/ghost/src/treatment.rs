@@ -1,6 +1,6 @@
 //! Fixed ghost particles valued at their mirror points.
 
-use bcbench_core::{Capabilities, Plugin};
+use bcbench_core::{Capabilities, Layout, Plugin};
 
 use crate::FixedGhostParams;
 use crate::interpolation::Mls;
@@ -18,16 +18,21 @@ bcbench_core::boundary_plugin!(FixedGhost(FixedGhostParams) {
     reference: "Marrone, Antuono, Colagrossi, Colicchio, Le Touze & Graziani, Comput. Methods Appl. Mech. Engrg. 200 (2011) 1526-1542, doi:10.1016/j.cma.2010.12.016",
     // Concave corners are untested: the mirror rules and the dummy averages near a notch
     // have not been measured, so they are not declared.
-    capabilities: Capabilities::CONVEX,
+    // The natural layout: the wall half a spacing from the first fluid and ghost layers (see
+    // the README, "Placement").
+    capabilities: Capabilities::convex(
+        Layout::CellCentred,
+        "Marrone et al. 2011: ghosts mirror the fluid across the wall, half a spacing from the first fluid layer",
+    ),
     discretise: |ghost: &Self, setup| {
         let p = &ghost.params;
         let spec = MirrorSites::new(
             Self::INFO.name,
             "ghost",
             "ghosts",
-            p.support,
-            p.min_rcond,
+            (p.support, p.min_rcond),
             p.plane,
+            p.min_image,
         );
         mirror_sites(setup, &spec, &Mls)
     },

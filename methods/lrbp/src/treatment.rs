@@ -1,6 +1,6 @@
 //! The registered boundary treatment `"lrbp"`.
 
-use bcbench_core::Capabilities;
+use bcbench_core::{Capabilities, Layout};
 
 use crate::LrbpParams;
 
@@ -23,6 +23,11 @@ bcbench_core::boundary_plugin!(Lrbp(LrbpParams) {
     reference: "Sun et al., J. Mar. Sci. Eng. 11 (2023) 2183, Section 2",
     // Neumann and Dirichlet pieces, curved pieces, concave corners (the balance regions
     // are cut exactly, without assuming convexity) and perturbed particles.
-    capabilities: Capabilities::ALL,
+    // Its natural layout is the paper's: background nodes on the box's walls, the first fluid
+    // row a spacing inside (Figs. 4, 6 and 9).
+    capabilities: Capabilities::all(
+        Layout::VertexCentred,
+        "Sun et al. 2023, Figs. 4, 6, 9: background nodes on the walls, fluid from dr inside",
+    ),
     discretise: |lrbp: &Self, setup| crate::closure::discretise(&lrbp.params, setup),
 });

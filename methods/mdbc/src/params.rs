@@ -1,6 +1,7 @@
 //! Tuning parameters of the modified dynamic boundary condition.
 
 use bcbench_core::Error;
+use bcbench_wall_sites::Plane;
 use bcbench_wall_sites::fit::check_fit_params;
 
 /// Parameters of [`crate::Mdbc`], as written in a manifest (every field optional).
@@ -17,13 +18,19 @@ pub struct MdbcParams {
     /// paper's shapes (the smallest, at a 45° corner, is about 1e-2), so it only catches
     /// degenerate neighbourhoods. Must lie in [0, 1).
     pub min_rcond: f64,
-    /// Inward shift of the plane the Neumann ghost nodes are mirrored across, in units of
-    /// `dr`. Default 0.5: the lattice puts no fluid particle on a lattice-aligned wall, so the
-    /// boundary particles on the wall (`s = 0`) and the first fluid row (`s = dr`) are the two
-    /// layers that mDBC separates by its boundary interface, half a spacing from each. Must
-    /// lie in [0, 1]; at 0 the ghost node of a particle on the wall is the particle itself and
-    /// its value carries no Neumann datum (see the README).
-    pub plane: f64,
+    /// Where the plane the Neumann ghost nodes are mirrored across lies: `"auto"` (the
+    /// default) or an inward shift of the wall in units of `dr`, in [0, 1]. `"auto"` is the
+    /// wall itself, where it lies relative to the lattice, with the smallest image distance
+    /// `min_image`: on the cell-centred layout (the wall half a spacing outside the first
+    /// row) every site is mirrored across the true wall. A fixed shift moves the line for
+    /// every site; 0.5 was the rule before the plane followed the layout, and at 0 a site on
+    /// the wall is its own image and carries no Neumann datum (see the README).
+    pub plane: Plane,
+    /// With `plane = "auto"`, no site comes closer than `min_image · dr` to its Neumann
+    /// ghost node: a site nearer the wall than `min_image · dr / 2` (or inside Ω) has its
+    /// point moved along the normal to that distance. Default 1: a site on a vertex-centred
+    /// wall row then interpolates at the first fluid row. Must lie in (0, 2].
+    pub min_image: f64,
 }
 
 impl Default for MdbcParams {
@@ -31,7 +38,8 @@ impl Default for MdbcParams {
         Self {
             support: 1.25,
             min_rcond: 1e-6,
-            plane: 0.5,
+            plane: Plane::Auto,
+            min_image: 1.0,
         }
     }
 }
@@ -39,6 +47,6 @@ impl Default for MdbcParams {
 impl MdbcParams {
     /// Checks the ranges.
     pub fn validate(&self) -> Result<(), Error> {
-        check_fit_params(self.support, self.min_rcond, self.plane)
+        check_fit_params(self.support, self.min_rcond, &self.plane, self.min_image)
     }
 }

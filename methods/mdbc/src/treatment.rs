@@ -1,6 +1,6 @@
 //! Boundary particles valued from their ghost nodes.
 
-use bcbench_core::{Capabilities, Plugin};
+use bcbench_core::{Capabilities, Layout, Plugin};
 
 use crate::MdbcParams;
 use crate::interpolation::CorrectedSph;
@@ -19,16 +19,21 @@ bcbench_core::boundary_plugin!(Mdbc(MdbcParams) {
     reference: "English, Dominguez, Vacondio et al., Comp. Part. Mech. 9 (2022) 1-15, doi:10.1007/s40571-021-00403-3",
     // Concave corners are untested: the mirror rules and the dummy averages near a notch
     // have not been measured, so they are not declared.
-    capabilities: Capabilities::CONVEX,
+    // The natural layout: the boundary interface half a spacing from the first fluid layer
+    // (see the README, "Placement").
+    capabilities: Capabilities::convex(
+        Layout::CellCentred,
+        "English et al. 2022: interface dp/2 from the first fluid layer; DualSPHysics examples/flexstruc/01_DamBreak/CaseDambreak2D_FSI_mDBC_Def.xml",
+    ),
     discretise: |mdbc: &Self, setup| {
         let p = &mdbc.params;
         let spec = MirrorSites::new(
             Self::INFO.name,
             "boundary",
             "boundary_particles",
-            p.support,
-            p.min_rcond,
+            (p.support, p.min_rcond),
             p.plane,
+            p.min_image,
         );
         mirror_sites(setup, &spec, &CorrectedSph)
     },

@@ -37,10 +37,10 @@ impl BoundaryTreatment for Mirror {
     /// faces images at `−dr` across an empty row of wall sites, and the wall condition is
     /// then met only to first order.
     fn capabilities(&self) -> Capabilities {
-        Capabilities {
-            natural_layout: bcbench_core::Layout::CellCentred,
-            ..Capabilities::CONVEX
-        }
+        Capabilities::convex(
+            bcbench_core::Layout::CellCentred,
+            "Xie, Koshizuka & Oka 2004: images mirrored across the wall, which lies half a spacing outside the first row",
+        )
     }
 
     fn discretise(&self, setup: &Setup<'_>) -> Result<Discretisation, Error> {

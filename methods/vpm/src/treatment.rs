@@ -1,8 +1,8 @@
 //! Wall and dummy particles on the fluid lattice, and their closures.
 
 use bcbench_core::{
-    Affine, BoundaryProbe, BoundaryTreatment, CellList, Closure, ConditionKind, Discretisation,
-    Error, ExtraNode, Ghost, NodeRef, Row, Setup, Vec2,
+    Affine, BoundaryProbe, BoundaryTreatment, Capabilities, CellList, Closure, ConditionKind,
+    Discretisation, Error, ExtraNode, Ghost, Layout, NodeRef, Row, Setup, Vec2,
 };
 
 use crate::{DummyRule, VpmParams};
@@ -26,6 +26,15 @@ struct Site {
 }
 
 impl BoundaryTreatment for Vpm {
+    /// Everything. Its natural layout is Koshizuka and Oka's: wall particles on the wall, on
+    /// the fluid lattice continued across it, and dummy particles behind them.
+    fn capabilities(&self) -> Capabilities {
+        Capabilities::all(
+            Layout::VertexCentred,
+            "Koshizuka & Oka 1996: wall particles on the wall, dummy particles behind, on the fluid lattice",
+        )
+    }
+
     fn discretise(&self, setup: &Setup<'_>) -> Result<Discretisation, Error> {
         let problem = setup.problem;
         let domain = &problem.domain;

@@ -6,6 +6,8 @@
 use std::ops::Bound::{Excluded, Included};
 
 use bcbench_core::{Affine, CellList, Error, NodeRef, Vec2, check_param};
+
+use crate::Plane;
 use nalgebra::{Matrix3, Vector3};
 
 /// The weights of the interpolated value at a point, over fluid particle indices.
@@ -111,13 +113,25 @@ pub fn shepard(cells: &CellList, x: Vec2, radius: f64, near: &mut Vec<usize>) ->
 }
 
 /// Checks the parameters shared by the mirror-site treatments: the kernel radius `support`
-/// (units of `r_e`) in (0.5, 3], `min_rcond` in [0, 1) and the Neumann plane shift `plane`
-/// (units of `dr`) in [0, 1].
-pub fn check_fit_params(support: f64, min_rcond: f64, plane: f64) -> Result<(), Error> {
+/// (units of `r_e`) in (0.5, 3], `min_rcond` in [0, 1), the Neumann plane ([`Plane`]: `"auto"`
+/// or a shift in [0, 1] units of `dr`) and the smallest image distance `min_image` (units of
+/// `dr`) in (0, 2].
+pub fn check_fit_params(
+    support: f64,
+    min_rcond: f64,
+    plane: &Plane,
+    min_image: f64,
+) -> Result<(), Error> {
     let support_range = (Excluded(0.5), Included(3.0));
     check_param("support", support, support_range, " (units of r_e)")?;
     check_param("min_rcond", min_rcond, 0.0..1.0, "")?;
-    check_param("plane", plane, 0.0..=1.0, " (units of dr)")
+    plane.validate()?;
+    check_param(
+        "min_image",
+        min_image,
+        (Excluded(0.0), Included(2.0)),
+        " (units of dr)",
+    )
 }
 
 /// The Wendland C2 kernel `(1 − u)⁴ (1 + 4u)` at `u = r / R`, unnormalised (the

@@ -17,8 +17,11 @@
 #![deny(missing_docs)]
 
 pub mod fit;
+mod plane;
 #[cfg(feature = "testing")]
 pub mod testing;
+
+pub use plane::Plane;
 
 use bcbench_core::{
     Affine, BoundaryPoint, BoundaryProbe, CellList, ConditionKind, Discretisation, Error, Ghost,
@@ -51,8 +54,8 @@ pub struct Foot {
     /// The site's mirror image: its reflection across the tangent line at the foot, or
     /// through the vertex. The site and its image are symmetric about the foot.
     pub mirror: Vec2,
-    /// The site's reflection across the tangent line moved `plane` inwards (through the
-    /// vertex of the two moved lines at a vertex foot).
+    /// The site's reflection across the tangent line moved inwards by the site's plane shift
+    /// ([`Plane::shift`]; through the vertex of the two moved lines at a vertex foot).
     pub shifted: Vec2,
     /// The datum there.
     pub datum: Datum,
@@ -159,11 +162,23 @@ pub fn site_datum(problem: &Problem, x: Vec2, dr: f64) -> SiteDatum {
     locate(problem, x, dr).0
 }
 
-/// The foot of `x` on Γ and its datum.
-/// `plane` is the inward shift of the reflection line of [`Foot::shifted`].
-pub fn foot(problem: &Problem, x: Vec2, dr: f64, plane: f64) -> Foot {
+/// The foot of `x` on Γ and its datum. `plane` gives the inward shift of the reflection line
+/// of [`Foot::shifted`] ([`Plane::shift`], with the smallest image distance `min_image`, a
+/// length).
+pub fn foot(problem: &Problem, x: Vec2, dr: f64, plane: Plane, min_image: f64) -> Foot {
     let (SiteDatum { vertex, datum }, near, along, v) = locate(problem, x, dr);
     let (mut datum, mut vertex) = (datum, vertex);
+    // At a vertex foot the true image is the point reflection, `2 |x − x_v|` from the site.
+    let outward = if vertex { near.distance } else { along };
+    let plane_shift = plane.shift(outward, min_image, dr);
+    // Where the moved reflection leaves Ω and the moved vertex is the interpolation point
+    // (below), the derived plane keeps that point at half the smallest image distance inside,
+    // so that it is interpolated from fluid on both sides rather than extrapolated.
+    let fallback_shift = match plane {
+        Plane::Auto => plane_shift.max(0.5 * min_image),
+        Plane::Shift(_) => plane_shift,
+    };
+    let plane = plane_shift;
     let (mirror, mut shifted) = if vertex {
         // The moved lines n_k · (y − x_v) = −plane meet at the moved vertex.
         let (n1, n2, at) = vertex_normals(problem, v);
@@ -198,7 +213,7 @@ pub fn foot(problem: &Problem, x: Vec2, dr: f64, plane: f64) -> Foot {
         && let Datum::Neumann { gradient } = vertex_datum(problem, corner.piece)
     {
         let (n1, n2, at) = vertex_normals(problem, corner.piece);
-        shifted = at + solve_normals(n1, n2, -plane, -plane);
+        shifted = at + solve_normals(n1, n2, -fallback_shift, -fallback_shift);
         datum = Datum::Neumann { gradient };
         vertex = true;
     }
@@ -232,20 +247,24 @@ pub struct MirrorSites {
     pub support: f64,
     /// The reciprocal condition number below which the interpolation takes Shepard weights.
     pub min_rcond: f64,
-    /// The inward shift of the Neumann reflection line, in units of `dr`.
-    pub plane: f64,
+    /// Where the Neumann mirror plane lies.
+    pub plane: Plane,
+    /// The smallest distance between a site and its Neumann interpolation point under
+    /// [`Plane::Auto`], in units of `dr`.
+    pub min_image: f64,
 }
 
 impl MirrorSites {
     /// The fields in their declared order: the names (`treatment`, `class`, `sites`), then
-    /// the interpolation's sizes (`support`, `min_rcond`, `plane`).
+    /// the interpolation's sizes (`support`, `min_rcond`) and the mirror plane (`plane`,
+    /// `min_image`).
     pub fn new(
         treatment: &'static str,
         class: &'static str,
         sites: &'static str,
-        support: f64,
-        min_rcond: f64,
-        plane: f64,
+        (support, min_rcond): (f64, f64),
+        plane: Plane,
+        min_image: f64,
     ) -> Self {
         Self {
             treatment,
@@ -254,6 +273,7 @@ impl MirrorSites {
             support,
             min_rcond,
             plane,
+            min_image,
         }
     }
 }
@@ -268,8 +288,9 @@ impl MirrorSites {
 ///
 /// and probes the wall pressure by the same interpolation at the boundary sample points (none where
 /// the fit falls back to Shepard weights or no fluid is in reach). Diagnostics: the sites,
-/// those with a vertex foot, the Shepard fallbacks, the probes without a fit and the kernel
-/// radius over `dr`.
+/// those with a vertex foot, the Shepard fallbacks, the probes without a fit, the kernel
+/// radius over `dr` and the smallest distance between a Neumann site and its interpolation
+/// point over `dr`.
 ///
 /// # Errors
 /// [`Error::Unsupported`] if a mirror point has no fluid particle within the kernel radius.
@@ -282,7 +303,7 @@ pub fn mirror_sites(
     let particles = setup.particles;
     let dr = setup.ctx.dr;
     let radius = spec.support * setup.ctx.re;
-    let plane = spec.plane * dr;
+    let min_image = spec.min_image * dr;
     let cells = CellList::new(&particles.positions, radius);
     let mut near = Vec::new();
     let weights = |x: Vec2, near: &mut Vec<usize>| {
@@ -290,12 +311,16 @@ pub fn mirror_sites(
     };
     let mut disc = Discretisation::default();
     let (mut vertex_feet, mut shepard) = (0usize, 0usize);
+    let mut closest_image = f64::INFINITY;
 
     for x in dummy_sites(problem, particles, setup.ctx.re) {
-        let foot = foot(problem, x, dr, plane);
+        let foot = foot(problem, x, dr, spec.plane, min_image);
         vertex_feet += usize::from(foot.vertex);
         let at = match foot.datum {
-            Datum::Neumann { .. } => foot.shifted,
+            Datum::Neumann { .. } => {
+                closest_image = closest_image.min((x - foot.shifted).norm());
+                foot.shifted
+            }
             Datum::Dirichlet { .. } => foot.mirror,
         };
         let w = weights(at, &mut near).ok_or_else(|| Error::Unsupported {
@@ -334,6 +359,12 @@ pub fn mirror_sites(
         ("probes_without_fit".into(), skipped as f64),
         ("kernel_radius_over_dr".into(), radius / dr),
     ];
+    // The smallest distance between a Neumann site and its interpolation point (only with
+    // Neumann sites): 0 is a site that is its own image.
+    if closest_image.is_finite() {
+        disc.diagnostics
+            .push(("min_image_distance_over_dr".into(), closest_image / dr));
+    }
     Ok(disc)
 }
 
@@ -434,15 +465,15 @@ mod tests {
             ConditionKind::Neumann,
         );
         let dr = 0.1;
-        let corner = foot(&p, Vec2::new(-0.1, -0.1), dr, 0.05);
+        let corner = foot(&p, Vec2::new(-0.1, -0.1), dr, Plane::Shift(0.5), dr);
         assert!(corner.vertex);
         assert!((corner.mirror - Vec2::new(0.1, 0.1)).norm() < 1e-15);
         assert!((corner.shifted - Vec2::new(0.2, 0.2)).norm() < 1e-15);
-        let side = foot(&p, Vec2::new(0.0, -0.1), dr, 0.05);
+        let side = foot(&p, Vec2::new(0.0, -0.1), dr, Plane::Shift(0.5), dr);
         assert!(!side.vertex);
         assert!((side.mirror - Vec2::new(0.0, 0.1)).norm() < 1e-15);
         assert!((side.shifted - Vec2::new(0.0, 0.2)).norm() < 1e-15);
-        let on = foot(&p, Vec2::new(0.5, 0.0), dr, 0.05);
+        let on = foot(&p, Vec2::new(0.5, 0.0), dr, Plane::Shift(0.5), dr);
         assert!(!on.vertex);
         assert_eq!(on.mirror, Vec2::new(0.5, 0.0));
         assert!((on.shifted - Vec2::new(0.5, 0.1)).norm() < 1e-15);
@@ -453,7 +484,8 @@ mod tests {
             ),
             Vec2::new(-0.1, 0.5),
             dr,
-            0.05,
+            Plane::Shift(0.5),
+            dr,
         );
         assert!(
             matches!(d.datum, Datum::Dirichlet { value } if (value - p.solution.value(Vec2::new(0.0, 0.5))).abs() < 1e-15)

@@ -4,8 +4,12 @@
 
 use std::sync::Arc;
 
-use bcbench_core::testing::{Case, Quadratic, WallStudy, exp_sin, paper_shapes};
-use bcbench_core::{BoundaryPlugin, CellList, ConditionKind, SplitMix64, Vec2};
+use std::f64::consts::PI;
+
+use bcbench_core::testing::{Case, Quadratic, WallStudy, exp_sin, paper_box, paper_shapes};
+use bcbench_core::{
+    BoundaryPlugin, CellList, ConditionKind, Domain, Layout, SplitMix64, Vec2, shapes,
+};
 
 use crate::fit::{Basis, interpolate};
 
@@ -219,12 +223,198 @@ macro_rules! mirror_site_tests {
             );
             $crate::testing::assert_convex_capabilities(&study.treatment);
         }
+
+        /// The derived plane on the cell-centred box with non-zero Neumann data: first
+        /// order, printed beside the fixed shift 0.5.
+        #[test]
+        fn derived_plane_converges_at_first_order_on_the_cell_centred_box() {
+            let study = $study;
+            let half = $crate::testing::variant(
+                &study,
+                $params {
+                    plane: $crate::Plane::Shift(0.5),
+                    ..Default::default()
+                },
+            );
+            $crate::testing::assert_derived_plane_first_order_cell_centred(&study, &half);
+        }
+
+        /// No site comes closer to its interpolation point than the smallest image distance,
+        /// on an off-lattice hexagon over six lattice offsets.
+        #[test]
+        fn derived_plane_keeps_every_image_away_from_its_site_off_the_lattice() {
+            let study = $study;
+            let fixed = [0.0, 0.5].map(|c| {
+                $crate::testing::variant(
+                    &study,
+                    $params {
+                        plane: $crate::Plane::Shift(c),
+                        ..Default::default()
+                    },
+                )
+            });
+            $crate::testing::assert_images_kept_away_off_the_lattice(&study, &fixed);
+        }
     };
 }
 
+/// `study`'s treatment built with the parameters `params`.
+///
+/// # Panics
+/// If the parameters are refused.
+pub fn variant<B: BoundaryPlugin>(_study: &WallStudy<B>, params: B::Params) -> B {
+    B::from_params(params).expect("valid parameters")
+}
+
 /// Asserts that `treatment` declares every capability but concave corners (the mirror rules
-/// near a notch have not been measured).
+/// near a notch have not been measured), on the cell-centred layout its sources use, with a
+/// source for it.
 #[track_caller]
 pub fn assert_convex_capabilities<B: BoundaryPlugin>(treatment: &B) {
-    assert_eq!(treatment.capabilities(), bcbench_core::Capabilities::CONVEX);
+    let caps = treatment.capabilities();
+    let expected =
+        bcbench_core::Capabilities::convex(bcbench_core::Layout::CellCentred, caps.layout_source);
+    assert_eq!(caps, expected);
+    assert!(!caps.layout_source.is_empty());
+}
+
+/// The grids of the plane comparison (n = 41 and 81, after n = 21 for the order).
+pub const PLANE_GRIDS: [usize; 3] = [21, 41, 81];
+
+/// On the cell-centred box (the natural layout of `mdbc` and `ghost`: the walls half a spacing
+/// outside the first row) with the non-zero Neumann data of [`exp_sin`]: asserts that
+/// `study`'s treatment (the derived plane) converges at first order (band `0.8..=1.3`) with
+/// every interior of the study, and prints its fluid L2 error beside that of `half` (the
+/// fixed shift `plane = 0.5`) at each grid.
+///
+/// Why first order, whatever the plane: the Neumann relation `p_k = p(x_m) + q |x_k − x_m|`
+/// misses `½ ∂²p/∂n² (e² − d²)` for a site `d` outside whose interpolation point is `e` inside,
+/// and the linear interpolation at `x_m` misses its own O(dr²). The derived plane mirrors
+/// across the wall (`e = d`) and removes the first term; the second remains, and an O(dr²)
+/// wall value weighed by the stencils' O(1/dr²) is an O(dr) flux error under Neumann data.
+/// Which plane is more accurate is therefore not fixed by the order: it depends on the sign of
+/// the interpolation's one-sided error against the shift's remainder (see the README).
+///
+/// # Panics
+/// If a case fails or the order of the derived plane leaves the band.
+#[track_caller]
+pub fn assert_derived_plane_first_order_cell_centred<B: BoundaryPlugin>(
+    study: &WallStudy<B>,
+    half: &B,
+) {
+    let case =
+        Case::new(paper_box(), exp_sin(), &[ConditionKind::Neumann]).layout(Layout::CellCentred);
+    for (name, scheme) in &study.interiors {
+        let (mut dr, mut derived) = (Vec::new(), Vec::new());
+        for n in PLANE_GRIDS {
+            let case = case.clone().nodes(n);
+            let run = |b: &B| {
+                case.run(b, scheme.as_ref())
+                    .unwrap_or_else(|e| panic!("{}/{name} n = {n}: {e}", B::INFO.name))
+                    .l2
+            };
+            let (a, b) = (run(&study.treatment), run(half));
+            eprintln!(
+                "{}/{name} cell-centred box exp-sin Neumann n = {n}: L2 auto {a:.3e}, plane 0.5 {b:.3e}, ratio {:.3}",
+                B::INFO.name,
+                a / b
+            );
+            dr.push(case.dr());
+            derived.push(a);
+        }
+        bcbench_core::testing::check_order(
+            &dr,
+            &derived,
+            0.8..=1.3,
+            &format!("{}/{name} derived plane, cell-centred box", B::INFO.name),
+        );
+    }
+}
+
+/// A convex hexagon off the lattice: centre (π, π), circumradius 2.9, turned by 0.2 rad, so
+/// that no edge is parallel to a lattice row and the walls cut the lattice anywhere.
+pub fn off_lattice_hexagon() -> Domain {
+    let vertices: Vec<Vec2> = (0..6)
+        .map(|k| {
+            let t = 0.2 + k as f64 * std::f64::consts::FRAC_PI_3;
+            Vec2::new(PI + 2.9 * t.cos(), PI + 2.9 * t.sin())
+        })
+        .collect();
+    shapes::polygon(&vertices).expect("a valid hexagon")
+}
+
+/// The lattice offsets (units of `dr`) of the off-lattice study.
+pub const OFF_LATTICE_OFFSETS: [[f64; 2]; 6] = [
+    [0.0, 0.0],
+    [0.31, 0.17],
+    [0.5, 0.5],
+    [0.73, 0.41],
+    [0.12, 0.88],
+    [0.9, 0.63],
+];
+
+/// On [`off_lattice_hexagon`] with [`exp_sin`] Neumann data at n = 41 (cell-centred), over
+/// [`OFF_LATTICE_OFFSETS`]: asserts that with `study`'s treatment (the derived plane) no
+/// Neumann site comes closer than its `min_image · dr` (here the default, `dr`) to its
+/// interpolation point (diagnostic `min_image_distance_over_dr`), while the fixed shift
+/// `fixed[0]` (`plane = 0`, the bare mirror) lets some site come within `0.3 dr` of its own
+/// image, and that the derived plane's largest L2 error over the offsets, with every interior
+/// of the study, is no larger than the bare mirror's. Prints the L2 errors of the derived plane
+/// and of each fixed shift, per offset.
+///
+/// # Panics
+/// If a case fails or an assertion does not hold.
+#[track_caller]
+pub fn assert_images_kept_away_off_the_lattice<B: BoundaryPlugin>(
+    study: &WallStudy<B>,
+    fixed: &[B; 2],
+) {
+    let closest = |out: &bcbench_core::testing::Outcome| {
+        out.diagnostic("min_image_distance_over_dr")
+            .expect("the diagnostic of a Neumann case")
+    };
+    let mut bare_closest = f64::INFINITY;
+    for (name, scheme) in &study.interiors {
+        let (mut worst_derived, mut worst_bare) = (0.0f64, 0.0f64);
+        for offset in OFF_LATTICE_OFFSETS {
+            let case = Case::new(off_lattice_hexagon(), exp_sin(), &[ConditionKind::Neumann])
+                .layout(Layout::CellCentred)
+                .offset(offset)
+                .nodes(41);
+            let run = |b: &B| {
+                case.run(b, scheme.as_ref())
+                    .unwrap_or_else(|e| panic!("{}/{name} offset {offset:?}: {e}", B::INFO.name))
+            };
+            let derived = run(&study.treatment);
+            let [bare, half] = [run(&fixed[0]), run(&fixed[1])];
+            assert!(
+                closest(&derived) >= 1.0 - 1e-9,
+                "{}/{name} offset {offset:?}: a site {:.3} dr from its image",
+                B::INFO.name,
+                closest(&derived)
+            );
+            bare_closest = bare_closest.min(closest(&bare));
+            worst_derived = worst_derived.max(derived.l2);
+            worst_bare = worst_bare.max(bare.l2);
+            eprintln!(
+                "{}/{name} hexagon offset {offset:?}: L2 auto {:.3e}, plane 0 {:.3e} (closest image {:.3} dr), plane 0.5 {:.3e}",
+                B::INFO.name,
+                derived.l2,
+                bare.l2,
+                closest(&bare),
+                half.l2
+            );
+        }
+        assert!(
+            worst_derived <= worst_bare,
+            "{}/{name}: worst L2 over the offsets {worst_derived:.4e} with the derived plane, \
+             {worst_bare:.4e} with the bare mirror",
+            B::INFO.name
+        );
+    }
+    assert!(
+        bare_closest < 0.3,
+        "the bare mirror keeps every image {bare_closest:.3} dr away: the study does not cross \
+         the self-image case"
+    );
 }
