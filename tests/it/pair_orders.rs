@@ -50,6 +50,9 @@ fn every_pair_converges_on_the_three_shapes_or_declines_with_a_reason() {
         .cases()
         .into_iter()
         .filter(|c| SHAPES.contains(&c.problem.name.as_str()))
+        // Each pair at its defaults (the default label `interior-boundary`); variants such
+        // as `mps-lrbp (paper)` are judged by their own studies.
+        .filter(|c| c.method.label == format!("{}-{}", c.method.interior, c.method.boundary))
         .collect();
     let records: Vec<_> = run_cases(&cases, &registry, &RunOptions::default())
         .into_iter()

@@ -142,8 +142,12 @@ impl Context<'_> {
     /// Radius of the balance of a Neumann G row at `anchor`: `g_radius · h` where no other
     /// piece of the wall comes closer to the anchor, else the distance to the nearest other
     /// piece, but not less than the D rows' `R` (which an anchor at a vertex keeps); never
-    /// more than `g_radius · h`.
+    /// more than `g_radius · h`. Without `wide_g_rows`, the D rows' `R` everywhere.
     fn g_radius(&self, anchor: Vec2) -> f64 {
+        if !self.params.wide_g_rows {
+            // The paper's G row (Fig. 1d): the same radius as the D rows.
+            return self.radius;
+        }
         let h = self.lattice.h();
         let on = 1e-9 * h;
         let mut own = 0;
@@ -234,7 +238,13 @@ pub(crate) fn discretise(params: &LrbpParams, setup: &Setup<'_>) -> Result<Discr
             ),
         });
     }
-    let lattice = Lattice::classify(domain, particles.origin, h, params.d_inner, s_int)?;
+    let lattice = Lattice::classify(
+        domain,
+        particles.origin,
+        h,
+        (params.d_inner, s_int),
+        params.reflex_d_nodes,
+    )?;
     let mut extra_of = vec![usize::MAX; lattice.len()];
     let mut active = Vec::new();
     for (k, slot) in extra_of.iter_mut().enumerate() {

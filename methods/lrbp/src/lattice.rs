@@ -76,13 +76,14 @@ const MAX_NODES: usize = 50_000_000;
 
 impl Lattice {
     /// Lays the lattice over the domain's bounding box plus three nodes each side and
-    /// classifies every node (thresholds `d_inner` and `s_int + h`, see the module doc).
+    /// classifies every node (thresholds `d_inner` and `s_int + h`, see the module doc; the
+    /// reflex-vertex exception only with `reflex_d_nodes`).
     pub(crate) fn classify(
         domain: &Domain,
         origin: Vec2,
         h: f64,
-        d_inner: f64,
-        s_int: f64,
+        (d_inner, s_int): (f64, f64),
+        reflex_d_nodes: bool,
     ) -> Result<Self, Error> {
         let (bmin, bmax) = domain.bbox();
         let margin = 3.0;
@@ -123,7 +124,7 @@ impl Lattice {
             let s = lat.distance[k];
             if s >= inner && s < outer {
                 lat.class[k] = Class::D;
-            } else if s > 1e-9 * h && s < inner {
+            } else if reflex_d_nodes && s > 1e-9 * h && s < inner {
                 // Inside Ω within h of a reflex vertex: a D node, balanced on its own disc.
                 let x = lat.position(lat.site_of(k));
                 if reflex.iter().any(|v| (x - *v).norm() < h) {
@@ -244,7 +245,7 @@ mod tests {
         // Unit box, h = 0.1, s_int = 0.21: D at s ∈ {0.1, 0.2, 0.3}, M at s = 0.4 (inside
         // the blocks of s = 0.3), G on the walls.
         let d = shapes::rectangle(0.0, 0.0, 1.0, 1.0).unwrap();
-        let lat = Lattice::classify(&d, Vec2::zeros(), 0.1, 0.5, 0.21).unwrap();
+        let lat = Lattice::classify(&d, Vec2::zeros(), 0.1, (0.5, 0.21), true).unwrap();
         let mut count = std::collections::BTreeMap::new();
         for k in 0..lat.len() {
             let c = lat.class(k);
@@ -265,6 +266,50 @@ mod tests {
     }
 
     #[test]
+    fn reflex_d_nodes_switch_classifies_near_a_notch_by_distance_alone() {
+        // An L-shape whose reflex vertex (1.03, 1.03) lies off the lattice: the node (1, 1)
+        // is inside, 0.03 from both walls of the notch, below d_inner · h = 0.05, so it is G
+        // by its distance and D by the reflex rule.
+        let d = shapes::polygon(&[
+            Vec2::new(0.0, 0.0),
+            Vec2::new(2.03, 0.0),
+            Vec2::new(2.03, 1.03),
+            Vec2::new(1.03, 1.03),
+            Vec2::new(1.03, 2.03),
+            Vec2::new(0.0, 2.03),
+        ])
+        .unwrap();
+        let h = 0.1;
+        let with = Lattice::classify(&d, Vec2::zeros(), h, (0.5, 0.21), true).unwrap();
+        let without = Lattice::classify(&d, Vec2::zeros(), h, (0.5, 0.21), false).unwrap();
+        // The nodes the rule makes D: inside, closer than d_inner · h to the wall, within h
+        // of the reflex vertex, and not D by their distance.
+        let notch = Vec2::new(1.03, 1.03);
+        let made_d: Vec<Site> = (0..with.len())
+            .filter(|&k| with.class(k) == Class::D && without.class(k) != Class::D)
+            .map(|k| with.site_of(k))
+            .collect();
+        assert!(!made_d.is_empty(), "the notch puts a node within h of it");
+        for &site in &made_d {
+            let k = with.index(site).unwrap();
+            assert!(with.distance(k) > 0.0 && with.distance(k) < 0.5 * h);
+            assert!((with.position(site) - notch).norm() < h);
+        }
+        // Every other node that changes class lies in the 3×3 block of such a node.
+        for k in 0..with.len() {
+            let (i, j) = with.site_of(k);
+            if with.class(k) != without.class(k) && !made_d.contains(&(i, j)) {
+                assert!(
+                    made_d
+                        .iter()
+                        .any(|&(a, b)| (a - i).abs() <= 1 && (b - j).abs() <= 1),
+                    "node ({i}, {j}) changed class away from the notch"
+                );
+            }
+        }
+    }
+
+    #[test]
     fn cell_centred_rows_at_half_a_spacing_are_all_d() {
         // Nodes at (i + ½) h on a box of n − 1 cells: the rows at s = h/2 sit exactly on the
         // G/D threshold; every one of them is D whatever the round-off of its distance, and
@@ -274,7 +319,7 @@ mod tests {
             let h = w / (n - 1) as f64;
             let d = shapes::rectangle(0.0, 0.0, w, w).unwrap();
             let origin = Vec2::new(0.5 * h, 0.5 * h);
-            let lat = Lattice::classify(&d, origin, h, 0.5, 2.6 * h).unwrap();
+            let lat = Lattice::classify(&d, origin, h, (0.5, 2.6 * h), true).unwrap();
             let (mut first_row, mut g) = (0, 0);
             for k in 0..lat.len() {
                 let s = lat.distance(k);
@@ -300,7 +345,7 @@ mod tests {
     #[test]
     fn indices_round_trip_and_nearest_d() {
         let d = shapes::rectangle(0.0, 0.0, 1.0, 1.0).unwrap();
-        let lat = Lattice::classify(&d, Vec2::zeros(), 0.1, 0.5, 0.21).unwrap();
+        let lat = Lattice::classify(&d, Vec2::zeros(), 0.1, (0.5, 0.21), true).unwrap();
         for k in [0, 17, lat.len() - 1] {
             assert_eq!(lat.index(lat.site_of(k)), Some(k));
         }

@@ -39,6 +39,15 @@ pub struct LrbpParams {
     /// falls from 3.45 at `R_G = R` to 1.95 at `R_G = 1` (0.75 at `4/π`, which costs accuracy
     /// on coarse grids near corners). See the crate README.
     pub g_radius: f64,
+    /// Whether Neumann G rows balance over the wider half disc of `g_radius` (with its rule
+    /// near other pieces). Default true; false gives every G row the D rows' radius `R`, as
+    /// the paper's Fig. 1d draws it (the sector of the same disc), and `g_radius` is unused.
+    pub wide_g_rows: bool,
+    /// Whether a node inside Ω closer than `d_inner · h` to the wall and closer than `h` to a
+    /// reflex (concave) vertex is a D node (its own cut-disc balance) instead of a G node.
+    /// Default true; false classifies it by its distance alone, as the paper's Section 2.4.1
+    /// does (it has no concave corner). See the README.
+    pub reflex_d_nodes: bool,
     /// Where a G row takes its Q2 cell: the D node (of the G node's own 3×3 block) nearest
     /// to `x_a − g_cell_offset · R · n(x_a)`, in units of `R`. Default 0.42 ≈ 4/(3π), the
     /// centroid of a half disc.
@@ -78,6 +87,8 @@ impl Default for LrbpParams {
             d_inner: 0.5,
             radius: (2.0f64 / 3.0).sqrt(),
             g_radius: 1.0,
+            wide_g_rows: true,
+            reflex_d_nodes: true,
             g_cell_offset: 0.42,
             anchor_gap: 0.5,
             min_cell_conditioning: 0.007,

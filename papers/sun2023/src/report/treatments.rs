@@ -80,11 +80,26 @@ fn ordered<'a>(names: impl Iterator<Item = &'a str>) -> Vec<&'a str> {
 /// (interior, boundary, problem, layout): what a row of the tables is about.
 type Key<'a> = (&'a str, &'a str, &'a str, &'a str);
 
+/// The treatment a record's row is about: its boundary treatment, or, for a variant the
+/// manifest labels itself (`mps-lrbp (paper)`), the label without its `interior-` prefix.
+fn treatment(r: &RunRecord) -> &str {
+    r.label
+        .strip_prefix(r.interior.as_str())
+        .and_then(|rest| rest.strip_prefix('-'))
+        .filter(|rest| *rest != r.boundary && rest.starts_with(r.boundary.as_str()))
+        .unwrap_or(&r.boundary)
+}
+
+/// The registered boundary treatment of a row's treatment (`lrbp` for `lrbp (paper)`).
+fn registered(treatment: &str) -> &str {
+    treatment.split(' ').next().unwrap_or(treatment)
+}
+
 /// The key of a record.
 fn key(r: &RunRecord) -> Key<'_> {
     (
         r.interior.as_str(),
-        r.boundary.as_str(),
+        treatment(r),
         r.problem.as_str(),
         r.layout.as_str(),
     )
@@ -147,7 +162,7 @@ fn rows(
     let fine = finest(regular);
     let seeds = noisy_by_seed(noisy);
     let shapes = ordered(regular.iter().map(|r| r.problem.as_str()));
-    let treatments = ordered(regular.iter().map(|r| r.boundary.as_str()));
+    let treatments = ordered(regular.iter().map(treatment));
     let layouts = ordered(regular.iter().map(|r| r.layout.as_str()));
     let mut out = Vec::new();
     for shape in shapes {
@@ -192,7 +207,7 @@ fn rows(
                 shape: shape.to_string(),
                 treatment: b.to_string(),
                 layout: layout.to_string(),
-                natural: natural(b).as_str() == layout,
+                natural: natural(registered(b)).as_str() == layout,
                 l2: r.l2.filter(|_| ok),
                 boundary_l2: r.boundary_l2.filter(|_| ok),
                 order: r.order_l2.filter(|_| ok),
@@ -243,9 +258,9 @@ pub fn tables(
 ) -> Vec<Table> {
     let finest_n = regular.iter().filter_map(|r| r.n).max().unwrap_or(0);
     let (noisy_n, grids) = (node_counts(noisy), node_counts(regular));
-    let natural_list = ordered(regular.iter().map(|r| r.boundary.as_str()))
+    let natural_list = ordered(regular.iter().map(treatment))
         .iter()
-        .map(|b| format!("`{b}` {}", natural(b).as_str()))
+        .map(|b| format!("`{b}` {}", natural(registered(b)).as_str()))
         .collect::<Vec<_>>()
         .join(", ");
     interiors(regular)
