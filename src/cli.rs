@@ -7,9 +7,10 @@ use std::io::Write;
 use std::path::PathBuf;
 
 use bcbench_harness::{
-    Error, LogError, Manifest, OutputError, Pair, PluginKind, ReportFormat, RunOptions, RunRecord,
-    Shard, Store, check_command, diagnostics, input_error, inspect, progress_bar, prune_cache,
-    run_experiment_with, run_shard, summary, verify_log_in_set, with_threads,
+    Error, LimitSetting, Limits, LogError, Manifest, OutputError, Pair, PluginKind, ReportFormat,
+    RunOptions, RunRecord, Shard, Store, check_command, diagnostics, input_error, inspect,
+    progress_bar, prune_cache, run_experiment_with, run_shard, set_limits, summary,
+    verify_log_in_set, with_threads,
 };
 use bcbench_sun2023::ReproduceOptions;
 use clap::{Parser, Subcommand};
@@ -21,6 +22,10 @@ pub struct Cli {
     /// What to do.
     #[command(subcommand)]
     pub command: Command,
+    /// Raise a cap on a size that input controls, for this invocation: NAME=VALUE, repeatable
+    /// (such as `--limit input-bytes=100000000`); every refusal names the limit to raise.
+    #[arg(long = "limit", value_name = "NAME=VALUE", global = true)]
+    pub limits: Vec<LimitSetting>,
 }
 
 /// The subcommands.
@@ -180,6 +185,7 @@ impl ReproduceDirs {
 
 /// Runs a parsed command line, printing to `out` (progress goes to stderr).
 pub fn execute(cli: &Cli, out: &mut dyn Write) -> Result<(), Error> {
+    set_limits(cli.limits.iter().fold(Limits::DEFAULT, |l, s| l.with(s)));
     let registry = crate::registry()?;
     match &cli.command {
         Command::Check {

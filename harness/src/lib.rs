@@ -6,6 +6,8 @@
 //! - [`Registry`]: plugins by name, and the code version that built them;
 //! - [`Manifest`]: an experiment file, validated with located errors, expanded into
 //!   [`Case`]s by [`Manifest::cases`];
+//! - [`read_input`] / [`Limits`]: every input file read under a byte cap, and the caps on the
+//!   sizes that input controls (raised by `--limit NAME=VALUE`);
 //! - [`run_cases`]: runs cases in parallel into [`RunRecord`]s (and optionally
 //!   [`RunFields`]), bit-identical for any thread count;
 //! - [`run_cached`] / [`Store`]: the result cache, keyed by the inputs and the code version;
@@ -33,7 +35,9 @@ pub use experiment::{
     THREADS_PER_CORE, input_error, max_threads, output_error, progress_bar, run_experiment,
     run_experiment_with, with_threads,
 };
+pub use input::{InputError, InputKind, human_bytes, read_input, read_text};
 pub use integrity::{record_digest, sha256_hex, verify_mcap};
+pub use limits::{LimitError, LimitSetting, Limits, limits, set_limits};
 pub use manifest::{ExperimentInfo, MAX_MANIFEST_BYTES, Manifest, ManifestError};
 pub use mcap_log::{
     FIELDS_TOPIC, LogError, LoggedRun, METADATA_NAME, PROBE_KIND, RUNS_TOPIC, decode_log,
@@ -76,7 +80,9 @@ mod document;
 mod error;
 mod experiment;
 mod export;
+mod input;
 mod integrity;
+mod limits;
 mod manifest;
 mod mcap_log;
 mod merge;

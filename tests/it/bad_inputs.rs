@@ -161,6 +161,15 @@ fn generate(kind: &str, work: &Path) -> PathBuf {
             d
         }
         "missing" => work.join("no-such-file.toml"),
+        "fifo" => {
+            let f = work.join("fifo.toml");
+            let made = Command::new("mkfifo")
+                .arg(&f)
+                .status()
+                .expect("mkfifo runs");
+            assert!(made.success(), "mkfifo {}", f.display());
+            f
+        }
         "binary" => {
             let bytes: Vec<u8> = (0..4096u32)
                 .map(|i| (i.wrapping_mul(2_654_435_761) >> 13) as u8)

@@ -48,6 +48,7 @@ use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
 use crate::document::{Document, Node, TableNode, list};
+use crate::input::{InputError, InputKind, read_text};
 use crate::registry::BuildError;
 use crate::{Case, MethodSpec, ParticleSpec, PluginKind, ProblemSpec, Registry, Resolution};
 
@@ -62,14 +63,9 @@ use solver::solver;
 /// A manifest that cannot be used.
 #[derive(Debug, thiserror::Error)]
 pub enum ManifestError {
-    /// The file cannot be read.
-    #[error("cannot read manifest {}: {source}", file.display())]
-    Read {
-        /// The file.
-        file: PathBuf,
-        /// The I/O error.
-        source: std::io::Error,
-    },
+    /// The file cannot be read (missing, not a regular file, over its size cap, not UTF-8).
+    #[error(transparent)]
+    Read(#[from] InputError),
     /// The content is invalid.
     #[error("{}:{line}:{column}: {}{message}", file.display(), key_prefix(key))]
     Invalid {
@@ -150,47 +146,16 @@ pub struct Manifest {
     pub methods: Vec<Arc<MethodSpec>>,
 }
 
-/// The largest manifest file [`Manifest::load`] reads: 16 MiB, far above any real
-/// experiment, and small enough to parse in well under a second.
-pub const MAX_MANIFEST_BYTES: u64 = 16 << 20;
+/// The largest manifest file [`Manifest::load`] reads by default: 16 MiB, far above any real
+/// experiment, and small enough to parse in well under a second (see [`InputKind::MANIFEST`]).
+pub const MAX_MANIFEST_BYTES: u64 = InputKind::MANIFEST.default_cap;
 
 impl Manifest {
-    /// Reads and validates the manifest at `path` against the registered plugins.
-    /// A file larger than [`MAX_MANIFEST_BYTES`] is refused before it is read, and a file
-    /// that is not UTF-8 text (UTF-16, binary) is refused with what was found.
+    /// Reads and validates the manifest at `path` against the registered plugins. The file is
+    /// read by [`read_text`]: anything but a regular file, a file over the manifest's size cap
+    /// and a file that is not UTF-8 text (UTF-16, binary) are refused with what was found.
     pub fn load(path: &Path, registry: &Registry) -> Result<Self, ManifestError> {
-        let read = |source| ManifestError::Read {
-            file: path.to_path_buf(),
-            source,
-        };
-        let meta = std::fs::metadata(path).map_err(read)?;
-        if meta.is_dir() {
-            return Err(read(std::io::Error::other(
-                "it is a directory; give a manifest file (TOML)",
-            )));
-        }
-        if meta.len() > MAX_MANIFEST_BYTES {
-            return Err(read(std::io::Error::other(format!(
-                "it is {} bytes; a manifest is at most {} bytes (16 MiB)",
-                meta.len(),
-                MAX_MANIFEST_BYTES
-            ))));
-        }
-        let bytes = std::fs::read(path).map_err(read)?;
-        let text = String::from_utf8(bytes).map_err(|e| {
-            let b = e.as_bytes();
-            let what = if b.starts_with(&[0xff, 0xfe]) || b.starts_with(&[0xfe, 0xff]) {
-                "it is UTF-16 text; save it as UTF-8".to_string()
-            } else if b.contains(&0) {
-                "it is a binary file, not TOML text".to_string()
-            } else {
-                format!(
-                    "it is not UTF-8 text (invalid byte at offset {}); save it as UTF-8",
-                    e.utf8_error().valid_up_to()
-                )
-            };
-            read(std::io::Error::new(std::io::ErrorKind::InvalidData, what))
-        })?;
+        let text = read_text(path, InputKind::MANIFEST)?;
         // A UTF-8 byte order mark is not part of the TOML.
         let text = text.strip_prefix('\u{feff}').unwrap_or(&text);
         Self::parse(path, text, registry)
