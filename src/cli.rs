@@ -6,12 +6,12 @@
 use std::io::Write;
 use std::path::PathBuf;
 
+use crate::ReproduceOptions;
 use bcbench_harness::{
     Error, LogError, Manifest, OutputError, Pair, PluginKind, ReportFormat, RunOptions, RunRecord,
     Shard, Store, check_command, diagnostics, input_error, inspect, progress_bar, prune_cache,
     run_experiment_with, run_shard, summary, verify_log_in_set, with_threads,
 };
-use bcbench_sun2023::ReproduceOptions;
 use clap::{Parser, Subcommand};
 
 /// Reproducible benchmark of wall boundary treatments for the pressure Poisson equation.
@@ -224,9 +224,9 @@ pub fn execute(cli: &Cli, out: &mut dyn Write) -> Result<(), Error> {
                 threads: *threads,
                 ..dirs.options(!*no_cache)
             };
-            bcbench_sun2023::reproduce(&options, &registry, out)
+            crate::reproduce(&options, &registry, out)
         }
-        Command::Report { dirs } => bcbench_sun2023::report(&dirs.options(true), &registry, out),
+        Command::Report { dirs } => crate::report(&dirs.options(true), &registry, out),
         Command::Inspect { file } => {
             verify_log_in_set(file)?;
             let text = inspect(file).map_err(|e| match e {

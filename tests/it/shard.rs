@@ -3,11 +3,11 @@
 
 use std::path::{Path, PathBuf};
 
+use bcbench::{EXPERIMENTS, REVIEWER_EXPERIMENTS, ReproduceOptions, STUDIES};
 use bcbench_harness::{
     LoggedRun, Manifest, RunRecord, Shard, Store, merge_shards, read_log, read_runs,
     run_experiment, run_shard,
 };
-use bcbench_sun2023::{EXPERIMENTS, REVIEWER_EXPERIMENTS, ReproduceOptions, STUDIES};
 
 use crate::common::{registry, scratch};
 
@@ -87,7 +87,7 @@ fn report_and_reproduce_read_merged_directories() {
     let registry = registry();
     let options = ReproduceOptions {
         // Tiny versions of the paper's three experiments, in a few seconds.
-        experiments: root().join("papers/sun2023/tests/data/tiny"),
+        experiments: root().join("tests/data/tiny"),
         results: dir.join("results"),
         reference: root().join("reference"),
         paper: dir.join("paper"),
@@ -115,10 +115,10 @@ fn report_and_reproduce_read_merged_directories() {
         merge_shards(&shards, &options.results.join(name), false).unwrap();
     }
     let mut out = Vec::new();
-    bcbench_sun2023::report(&options, &registry, &mut out).unwrap();
+    bcbench::report(&options, &registry, &mut out).unwrap();
     let merged_report = std::fs::read_to_string(options.paper.join("REPRODUCTION.md")).unwrap();
     assert!(merged_report.contains("## 1. Convergence"));
 
     // The shards filled the cache: reproduce computes nothing and writes the same report.
-    bcbench_sun2023::assert_cached_rerun(&options, &registry, &merged_report);
+    bcbench::assert_cached_rerun(&options, &registry, &merged_report);
 }

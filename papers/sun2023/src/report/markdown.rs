@@ -16,10 +16,14 @@ use crate::{FigureFile, LoggedRun, RunRecord, Status};
 use bcbench_harness::StatusCounts;
 
 /// Everything the document shows.
-pub(crate) struct Inputs<'a> {
+pub struct Inputs<'a> {
+    /// The runs of the paper's experiments.
     pub studies: &'a Studies,
+    /// The paper's numbers and claims.
     pub reference: &'a Reference,
+    /// Every table of the report (the section "Files" lists them all).
     pub tables: &'a [Table],
+    /// Every figure of the report drawn so far (the section "Files" lists them all).
     pub figures: &'a [FigureFile],
     /// The paper directory, to make links relative.
     pub paper_dir: &'a Path,
@@ -302,8 +306,9 @@ fn tally(findings: &[Finding]) -> (usize, usize, usize) {
     (r, findings.len() - r - n, n)
 }
 
-/// The whole document.
-pub(crate) fn render(inputs: &Inputs<'_>) -> Result<String, ReferenceError> {
+/// The paper's sections of the document (its title, summary, sections 1 to 6), followed by
+/// `inputs.treatments`.
+pub fn render(inputs: &Inputs<'_>) -> Result<String, ReferenceError> {
     let s = inputs.studies;
     let reference = inputs.reference;
     let (conv, irr) = (records(&s.convergence), records(&s.irregular));

@@ -1,11 +1,13 @@
-//! `bcbench reproduce`: every result of Sun et al. (2023) from one command.
+//! `bcbench reproduce` and `bcbench report`: every result of Sun et al. (2023) and of the
+//! benchmark's own studies from one command, and the report that puts them together.
 //!
 //! Runs the manifests `experiments/<name>.toml` of [`EXPERIMENTS`], then those of the added
-//! studies [`STUDIES`] that exist (the part "Which wall treatment?"), through the result cache
-//! ([`run_cached`]), writes `results/<name>/{runs.csv, runs.parquet, runs.mcap}`, then
-//! rebuilds the report under `paper/` from those logs ([`build_report`]).
+//! studies [`STUDIES`] and [`REVIEWER_EXPERIMENTS`] that exist, through the result cache
+//! ([`run_experiment`]), writes `results/<name>/{runs.csv, runs.parquet, runs.mcap}`, then
+//! rebuilds the report under `paper/` from those logs ([`build_report`]): the paper's part
+//! ([`bcbench_sun2023`]), then the benchmark's own parts ([`bcbench_studies`]).
 //!
-//! Entry points: [`reproduce`], [`run_experiment`].
+//! Entry points: [`reproduce`], [`report`], [`build_report`].
 //!
 //! # note
 //! The cache lives in `results/cache` and is keyed by the inputs and the code version, so a
@@ -17,11 +19,15 @@ use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 use bcbench_harness::{
-    Error, LogError, Manifest, OutputError, PluginKind, Registry, RunRecord, Status, Store,
-    input_error, output_error, progress_bar, run_experiment, with_threads,
+    Error, Manifest, PluginKind, Registry, RunRecord, Status, Store, progress_bar, run_experiment,
+    with_threads, write_atomic,
 };
+use bcbench_report::{FigureFile, ReportError, TableFiles};
+use bcbench_studies::{BEYOND_EXPERIMENTS, beyond, reviewer, treatments};
+use bcbench_sun2023::{PAPER_EXPERIMENTS, Reference, Studies, draw_figures, report_tables};
 
-use crate::report::{EXPERIMENTS, REVIEWER_EXPERIMENTS, ReportError, STUDIES, build_report};
+use bcbench_studies::Reviewer;
+pub use bcbench_studies::{REVIEWER_EXPERIMENTS, STUDIES};
 
 /// Where `reproduce` reads and writes.
 #[derive(Debug, Clone, PartialEq, Eq)]
@@ -53,22 +59,116 @@ impl Default for ReproduceOptions {
     }
 }
 
-impl From<ReportError> for Error {
-    fn from(e: ReportError) -> Self {
-        match e {
-            ReportError::Table(e) => Error::Output(e),
-            ReportError::Io { path, source } => Error::Output(OutputError::Io { path, source }),
-            ReportError::Log {
-                source: LogError::Io { path, source },
-                ..
-            } => Error::Input(OutputError::Io { path, source }),
-            ReportError::Log { path, source } => input_error(&path, source),
-            ReportError::Set(e) => Error::OutDir(e),
-            ReportError::Mismatch { path, message } => input_error(&path, message),
-            ReportError::Reference(e) => input_error(Path::new("reference"), e),
-            ReportError::Figure(e) => output_error(&e.path.clone(), e.message),
-        }
+/// The experiments of the reproduction: the paper's three in its order (Section 3.1, 3.2,
+/// 3.3), then the three of "Beyond the paper" (`exact-floor`, `boundary-order`,
+/// `placement`).
+pub const EXPERIMENTS: [&str; 6] = [
+    PAPER_EXPERIMENTS[0],
+    PAPER_EXPERIMENTS[1],
+    PAPER_EXPERIMENTS[2],
+    BEYOND_EXPERIMENTS[0],
+    BEYOND_EXPERIMENTS[1],
+    BEYOND_EXPERIMENTS[2],
+];
+
+/// The heading of the report's last part, the studies the paper does not make; each study
+/// module writes its own subsections under it.
+const BEYOND_HEADING: &str = "## 8. Beyond the paper\n\n";
+
+/// What [`build_report`] wrote.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ReportFiles {
+    /// `REPRODUCTION.md`.
+    pub report: PathBuf,
+    /// The tables.
+    pub tables: Vec<TableFiles>,
+    /// The figures.
+    pub figures: Vec<FigureFile>,
+}
+
+/// Rebuilds the report from the logs under `results` and the reference numbers in
+/// `reference`, writing everything under `paper`. `natural` gives the lattice layout each
+/// boundary treatment declares natural ([`bcbench_harness::Registry::natural_layout`]).
+pub fn build_report(
+    results: &Path,
+    reference: &Path,
+    paper: &Path,
+    code_version: &str,
+    natural: &dyn Fn(&str) -> bcbench_core::Layout,
+) -> Result<ReportFiles, ReportError> {
+    let reference = Reference::load(reference)?;
+    let studies = Studies::load(results)?;
+    let tables = report_tables(&studies, &reference);
+    let [regular, noisy] = treatments::load(results)?;
+    let treatment_tables = treatments::tables(&regular, &noisy, natural);
+    let mut tables = tables;
+    tables.extend(treatment_tables.iter().cloned());
+    let table_dir = paper.join("tables");
+    let mut table_files = Vec::new();
+    for t in &tables {
+        table_files.push(t.write(&table_dir)?);
     }
+    let mut figures = draw_figures(
+        &studies.convergence,
+        &studies.irregular,
+        &studies.shapes,
+        &reference.levels()?,
+        &paper.join("figures"),
+    )?;
+    let cost = bcbench_studies::cost_figure(&regular, natural, &paper.join("figures"))?;
+    let link = cost.as_ref().map(|f| {
+        let rel = |p: &Path| {
+            p.strip_prefix(paper)
+                .unwrap_or(p)
+                .components()
+                .map(|c| c.as_os_str().to_string_lossy().into_owned())
+                .collect::<Vec<_>>()
+                .join("/")
+        };
+        (rel(&f.png), f.caption.clone(), rel(&f.svg))
+    });
+    figures.extend(cost);
+    let treatments = treatments::section(&treatment_tables, link, &regular, &noisy);
+    let reviewer = Reviewer::load(results)?;
+    figures.extend(reviewer::figures(
+        &reviewer,
+        &studies,
+        &reference.level("mps_vpm")?,
+        &paper.join("figures"),
+    )?);
+    let reviewer_text = reviewer::section(&reviewer, &studies, &reference, &figures)?;
+    let text = bcbench_sun2023::render(&bcbench_sun2023::Inputs {
+        studies: &studies,
+        reference: &reference,
+        tables: &tables,
+        figures: &figures,
+        paper_dir: paper,
+        code_version,
+        treatments: &treatments,
+    })?;
+    // The part of our own studies comes last, so the paper's sections stay as they were.
+    let beyond = beyond::build(results, paper)?;
+    let mut text = text;
+    if !beyond.text.is_empty() || !reviewer_text.is_empty() {
+        text.push_str(BEYOND_HEADING);
+        text.push_str(&beyond.text);
+        if !text.ends_with("\n\n") {
+            text.push('\n');
+        }
+        text.push_str(&reviewer_text);
+    }
+    table_files.extend(beyond.tables);
+    figures.extend(beyond.figures);
+    let report = paper.join("REPRODUCTION.md");
+    write_atomic(&report, text.as_bytes()).map_err(|source| ReportError::Io {
+        path: report.clone(),
+        source,
+    })?;
+    Ok(ReportFiles {
+        report,
+        tables: table_files,
+        figures,
+    })
 }
 
 /// Runs the three experiments and the added studies whose manifests exist (through the cache
@@ -206,12 +306,12 @@ mod tests {
             // Tiny versions of the three experiments: the whole pipeline in seconds.
             experiments: Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/tiny"),
             results: root.join("results"),
-            reference: crate::reference_dir(),
+            reference: Path::new(env!("CARGO_MANIFEST_DIR")).join("reference"),
             paper: root.join("paper"),
             cache: true,
             threads: Some(2),
         };
-        let registry = crate::test_registry();
+        let registry = crate::registry().unwrap();
         let mut out = Vec::new();
         reproduce(&options, &registry, &mut out).unwrap();
         let text = String::from_utf8(out).unwrap();

@@ -20,10 +20,10 @@ use std::path::Path;
 
 use bcbench_core::Layout;
 
-use super::ReportError;
+use crate::ReportError;
 use crate::stats::{median, paired};
-use crate::tables::Table;
 use crate::{LogError, RunRecord, Status, decode_log};
+use bcbench_report::Table;
 
 /// The added studies, in the order `reproduce` runs them: regular particles, then noisy.
 pub const STUDIES: [&str; 2] = ["treatments", "treatments-noisy"];

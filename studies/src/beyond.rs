@@ -19,13 +19,13 @@ use std::path::Path;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
-use super::ReportError;
+use crate::ReportError;
 use crate::figures::{
     Backend, Drawn, FigureFile, Page, Plot, extent, frame, legend, mesh, render, sci, tick,
 };
-use crate::tables::{Table, TableFiles};
 use crate::{RunRecord, Status};
 use bcbench_core::global_order;
+use bcbench_report::{Table, TableFiles};
 
 /// The experiments of this section, in the order they are shown.
 pub const BEYOND_EXPERIMENTS: [&str; 3] = ["exact-floor", "boundary-order", "placement"];
@@ -45,7 +45,7 @@ const PLACEMENT_RATIO: f64 = 3.0;
 const PLACEMENT_ORDER: f64 = 1.8;
 
 /// What the studies wrote (their part of the section "Beyond the paper").
-pub(crate) struct Beyond {
+pub struct Beyond {
     /// The Markdown text (its subsections, without the part's heading), empty when no log
     /// was found.
     pub text: String,
@@ -56,9 +56,9 @@ pub(crate) struct Beyond {
 }
 
 /// The records of `results/<name>/runs.mcap`, if it exists (checked as the paper's logs are,
-/// see [`super::load_experiment`]).
+/// see [`crate::load_experiment`]).
 fn load(results: &Path, name: &str) -> Result<Option<Vec<RunRecord>>, ReportError> {
-    Ok(super::load_experiment(results, name)?
+    Ok(crate::load_experiment(results, name)?
         .map(|(runs, _)| runs.into_iter().map(|r| r.0).collect()))
 }
 
@@ -109,7 +109,7 @@ impl Beyond {
 
 /// Builds the section from the logs under `results`, writing its tables and figures under
 /// `paper`.
-pub(crate) fn build(results: &Path, paper: &Path) -> Result<Beyond, ReportError> {
+pub fn build(results: &Path, paper: &Path) -> Result<Beyond, ReportError> {
     let floor = load(results, "exact-floor")?;
     let order = load(results, "boundary-order")?;
     let placement = load(results, "placement")?;

@@ -26,7 +26,7 @@ fn through(anchors: &[u32], t: f64) -> RGBColor {
 }
 
 /// A perceptually ordered dark-blue → green → yellow map (after matplotlib's viridis).
-pub(crate) fn sequential(t: f64) -> RGBColor {
+pub fn sequential(t: f64) -> RGBColor {
     const ANCHORS: [u32; 9] = [
         0x440154, 0x472c7a, 0x3b518b, 0x2c718e, 0x21908d, 0x27ad81, 0x5cc863, 0xaadc32, 0xfde725,
     ];
@@ -34,13 +34,13 @@ pub(crate) fn sequential(t: f64) -> RGBColor {
 }
 
 /// Blue (t = 0) → white (t = ½) → red (t = 1).
-pub(crate) fn diverging(t: f64) -> RGBColor {
+pub fn diverging(t: f64) -> RGBColor {
     const ANCHORS: [u32; 5] = [0x313695, 0x74add1, 0xf7f7f7, 0xf46d43, 0xa50026];
     through(&ANCHORS, t)
 }
 
 /// The i-th of ten distinguishable line colours.
-pub(crate) fn series(i: usize) -> RGBColor {
+pub fn series(i: usize) -> RGBColor {
     const PALETTE: [u32; 10] = [
         0x1f77b4, 0xff7f0e, 0x2ca02c, 0xd62728, 0x9467bd, 0x8c564b, 0xe377c2, 0x7f7f7f, 0xbcbd22,
         0x17becf,
@@ -50,7 +50,7 @@ pub(crate) fn series(i: usize) -> RGBColor {
 
 /// The colour of a point kind: fluid blue, boundary points orange, background grey/black,
 /// ghosts green/red; unknown kinds take palette colours in order of appearance.
-pub(crate) fn kind(name: &str, fallback: usize) -> RGBColor {
+pub fn kind(name: &str, fallback: usize) -> RGBColor {
     match name {
         "fluid" => RGBColor(31, 119, 180),
         "band" => RGBColor(130, 190, 230),
@@ -65,7 +65,7 @@ pub(crate) fn kind(name: &str, fallback: usize) -> RGBColor {
 }
 
 /// What a kind is, for legends.
-pub(crate) fn kind_label(name: &str) -> String {
+pub fn kind_label(name: &str) -> String {
     match name {
         "fluid" => "fluid particle".into(),
         "band" => "band: fluid particle interpolated from the background".into(),

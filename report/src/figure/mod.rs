@@ -1,23 +1,7 @@
-//! The reproduction's figures, drawn with plotters into PNG and SVG, with the DejaVu Sans font
-//! embedded (no system font is needed).
-//!
-//! | file | paper | what |
-//! |---|---|---|
-//! | `fig4-layout` | Fig. 4 | particle kinds of the box at the coarsest grid, per treatment |
-//! | `fig5-convergence` | Fig. 5 | L2 and L∞ errors against dr, log-log, with slopes 1 and 2 |
-//! | `fig6-layout-irregular` | Fig. 6 | a perturbed layout, per treatment |
-//! | `fig7-seeds` | Fig. 7 | L2 error per seed, and box plots next to the paper's ranges |
-//! | `fig8-maps` | Fig. 8 | pressure and error maps of one perturbed layout, VPM and LRBP |
-//! | `fig9-layout-shapes` | Fig. 9 | particle kinds of the triangle and the quarter disc |
-//! | `fig10-boundary` | Fig. 10 | boundary pressure against boundary-point index, with the exact one |
-//! | `fig11-error-maps` | Fig. 11 | error maps of the two shapes, VPM and LRBP |
-//! | `fig-treatments-cost` | – | "Which wall treatment?": error against setup + solve time |
-//!
-//! Entry point: [`draw_figures`].
-//!
-//! # note
-//! Each figure is drawn twice from the same code (a [`Plot`]), once per backend; the files
-//! are written atomically. A figure whose runs are missing from the logs is left out.
+//! Figures drawn with plotters into PNG and SVG, with the DejaVu Sans font embedded (no
+//! system font is needed): the [`Plot`] a figure implements, [`render`] that draws it once per
+//! backend and writes both files atomically, and the common pieces of a chart (its [`frame`],
+//! [`mesh`], [`legend`], tick formats and the series colours of [`colour`]).
 
 use std::path::{Path, PathBuf};
 use std::sync::OnceLock;
@@ -29,21 +13,9 @@ use plotters::prelude::*;
 
 use crate::LoggedRun;
 
-pub use boundary::boundary_figure;
-pub use convergence::convergence_figure;
-pub use cost::cost_figure;
-pub use maps::{error_maps_figure, layout_figure, pressure_maps_figure};
-pub use seeds::seeds_figure;
+pub use colour::series as series_colour;
 
-pub(crate) use colour::series as series_colour;
-
-mod boundary;
-mod colour;
-mod convergence;
-mod cost;
-mod maps;
-pub(crate) mod reviewer;
-mod seeds;
+pub mod colour;
 
 /// A figure that could not be drawn or written.
 #[derive(Debug, thiserror::Error)]
@@ -69,15 +41,15 @@ pub struct FigureFile {
 }
 
 /// The result of drawing onto an area.
-pub(crate) type Drawn = Result<(), Box<dyn std::error::Error>>;
+pub type Drawn = Result<(), Box<dyn std::error::Error>>;
 
 /// A plotters backend whose errors can be boxed into [`Drawn`]: the bitmap and the SVG one.
-pub(crate) trait Backend: DrawingBackend<ErrorType: 'static> {}
+pub trait Backend: DrawingBackend<ErrorType: 'static> {}
 
 impl<DB: DrawingBackend<ErrorType: 'static>> Backend for DB {}
 
 /// A figure, drawable on any plotters backend.
-pub(crate) trait Plot {
+pub trait Plot {
     /// Draws the figure on `root` (already filled white, below the title of its [`Page`]).
     fn draw<DB: Backend>(&self, root: &DrawingArea<DB, Shift>) -> Drawn;
 }
@@ -85,7 +57,7 @@ pub(crate) trait Plot {
 /// The page a [`Plot`] is drawn on: its size in pixels, and the title drawn at its top with
 /// the title's font size.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub(crate) struct Page<'a> {
+pub struct Page<'a> {
     /// Width and height in pixels.
     pub size: (u32, u32),
     /// The title.
@@ -96,7 +68,7 @@ pub(crate) struct Page<'a> {
 
 impl<'a> Page<'a> {
     /// A page of `size` pixels titled `title` at font size `title_size`.
-    pub(crate) fn new(size: (u32, u32), title: &'a str, title_size: u32) -> Self {
+    pub fn new(size: (u32, u32), title: &'a str, title_size: u32) -> Self {
         Self {
             size,
             title,
@@ -106,11 +78,11 @@ impl<'a> Page<'a> {
 }
 
 /// The font family every text uses.
-pub(crate) const FONT: &str = "sans-serif";
+pub const FONT: &str = "sans-serif";
 
 /// Draws the series legend of `chart` at `position`: a white box of opacity `opacity` with a
 /// black border, labels in [`FONT`] at `size`.
-pub(crate) fn legend<'a, DB: DrawingBackend + 'a, CT: plotters::coord::CoordTranslate>(
+pub fn legend<'a, DB: DrawingBackend + 'a, CT: plotters::coord::CoordTranslate>(
     chart: &mut ChartContext<'a, DB, CT>,
     position: SeriesLabelPosition,
     opacity: f64,
@@ -131,7 +103,7 @@ where
 
 /// A chart on `area` with `caption` in [`FONT`] at `caption_size`, a margin of `margin` pixels
 /// and label areas of `label_areas` (x, y) pixels; the caller builds its coordinates.
-pub(crate) fn frame<'a, 'b, DB: DrawingBackend>(
+pub fn frame<'a, 'b, DB: DrawingBackend>(
     area: &'a DrawingArea<DB, Shift>,
     caption: &str,
     (caption_size, margin): (u32, u32),
@@ -147,12 +119,12 @@ pub(crate) fn frame<'a, 'b, DB: DrawingBackend>(
 }
 
 /// A tick-label format: the text of a tick at a value.
-pub(crate) type TickFormat<'b> = &'b dyn Fn(&f64) -> String;
+pub type TickFormat<'b> = &'b dyn Fn(&f64) -> String;
 
 /// The mesh of `chart`: axis descriptions `desc` (x, y; an empty one is left out), tick
 /// formats `ticks` (x, y), tick labels and descriptions in [`FONT`] at `sizes`, light grey
 /// minor lines. The caller may add to it before drawing.
-pub(crate) fn mesh<'a, 'b, DB, X, Y>(
+pub fn mesh<'a, 'b, DB, X, Y>(
     chart: &'b mut ChartContext<'a, DB, Cartesian2d<X, Y>>,
     desc: (&str, &str),
     ticks: (TickFormat<'b>, TickFormat<'b>),
@@ -180,7 +152,7 @@ where
 }
 
 /// The smallest and largest x and y of `points`: `((xmin, xmax), (ymin, ymax))`.
-pub(crate) fn extent(points: impl IntoIterator<Item = (f64, f64)>) -> ((f64, f64), (f64, f64)) {
+pub fn extent(points: impl IntoIterator<Item = (f64, f64)>) -> ((f64, f64), (f64, f64)) {
     points
         .into_iter()
         .fold(((f64::MAX, f64::MIN), (f64::MAX, f64::MIN)), |(x, y), p| {
@@ -189,13 +161,13 @@ pub(crate) fn extent(points: impl IntoIterator<Item = (f64, f64)>) -> ((f64, f64
 }
 
 /// A tick label in scientific notation with no digit after the point, for log axes.
-pub(crate) fn sci(v: &f64) -> String {
+pub fn sci(v: &f64) -> String {
     format!("{v:.0e}")
 }
 
 /// Draws a line through `points` in `colour` at `width` with a filled circle of `radius` on
 /// each point (none for 0), and a legend entry `label` (a line of width 2).
-pub(crate) fn labelled_line<'a, DB, CT>(
+pub fn labelled_line<'a, DB, CT>(
     chart: &mut ChartContext<'a, DB, CT>,
     points: Vec<(f64, f64)>,
     (colour, width, radius): (RGBColor, u32, u32),
@@ -261,7 +233,7 @@ fn encode_png(rgb: &[u8], (w, h): (u32, u32)) -> Result<Vec<u8>, String> {
 }
 
 /// Draws `plot` on `page` into `dir/<name>.png` and `dir/<name>.svg`.
-pub(crate) fn render(
+pub fn render(
     plot: &impl Plot,
     page: Page<'_>,
     dir: &Path,
@@ -302,7 +274,7 @@ pub(crate) fn render(
 }
 
 /// A tick label: four significant digits at most, scientific for very small or large values.
-pub(crate) fn tick(v: &f64) -> String {
+pub fn tick(v: &f64) -> String {
     let a = v.abs();
     if *v == 0.0 {
         "0".into()
@@ -321,46 +293,7 @@ pub(crate) fn tick(v: &f64) -> String {
 }
 
 /// The first run matching `pred`.
-pub(crate) fn find(
-    runs: &[LoggedRun],
-    pred: impl Fn(&crate::RunRecord) -> bool,
-) -> Option<&LoggedRun> {
+pub fn find(runs: &[LoggedRun], pred: impl Fn(&crate::RunRecord) -> bool) -> Option<&LoggedRun> {
     runs.iter()
         .find(|(r, f)| r.status == crate::Status::Ok && f.is_some() && pred(r))
-}
-
-/// Draws every figure whose runs are in the logs into `dir`.
-pub fn draw_figures(
-    convergence: &[LoggedRun],
-    irregular: &[LoggedRun],
-    shapes: &[LoggedRun],
-    levels: &[(&crate::tables::PaperMethod, crate::tables::PaperLevels)],
-    dir: &Path,
-) -> Result<Vec<FigureFile>, FigureError> {
-    let mut out = Vec::new();
-    let mut push = |f: Option<FigureFile>| {
-        if let Some(f) = f {
-            out.push(f);
-        }
-    };
-    push(layout_figure(convergence, LayoutStudy::Box, dir)?);
-    push(convergence_figure(convergence, dir)?);
-    push(layout_figure(irregular, LayoutStudy::Irregular, dir)?);
-    push(seeds_figure(irregular, levels, dir)?);
-    push(pressure_maps_figure(irregular, dir)?);
-    push(layout_figure(shapes, LayoutStudy::Shapes, dir)?);
-    push(boundary_figure(shapes, dir)?);
-    push(error_maps_figure(shapes, dir)?);
-    Ok(out)
-}
-
-/// Which layout figure to draw.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum LayoutStudy {
-    /// Fig. 4: the box at its coarsest grid.
-    Box,
-    /// Fig. 6: the box with perturbed particles, first seed.
-    Irregular,
-    /// Fig. 9: the triangle and the quarter disc.
-    Shapes,
 }

@@ -22,11 +22,11 @@ use std::path::Path;
 
 use bcbench_core::{global_order, relative_errors};
 
-use super::{ReportError, Studies, load_experiment};
 use crate::figures::reviewer::{Curve, Lines, Panel, lines_figure};
 use crate::stats::{BOOTSTRAP_RESAMPLES, BOOTSTRAP_SEED, bootstrap_mean_ci};
-use crate::tables::{PaperLevels, Reference, ReferenceError};
 use crate::{FigureError, FigureFile, LoggedRun, RunRecord, Status};
+use crate::{ReportError, Studies, load_experiment};
+use bcbench_sun2023::{PaperLevels, Reference, ReferenceError};
 
 /// The experiments of the reviewer's studies, run by `reproduce` after the paper's.
 pub const REVIEWER_EXPERIMENTS: [&str; 9] = [

@@ -1,0 +1,28 @@
+//! bcbench-report: the report machinery, shared by every part of a report (a paper's claims,
+//! the benchmark's own studies) and holding nothing of any one of them.
+//!
+//! - [`table`]: [`Table`], a small column store written as CSV, Parquet and Markdown;
+//! - [`figure`]: drawing a figure once for PNG and SVG with plotters ([`figure::render`]),
+//!   with the common frame, mesh, legend, tick and colour helpers;
+//! - [`stats`]: descriptive statistics, bootstrap intervals and the Wilcoxon signed-rank test
+//!   of paired comparisons;
+//! - [`logs`]: reading one experiment's run log from a results directory
+//!   ([`load_experiment`]) and the error of a report that cannot be built ([`ReportError`]).
+#![deny(missing_docs)]
+
+pub use figure::{FigureError, FigureFile};
+pub use logs::{ExperimentLog, ReportError, load_experiment};
+pub use stats::{
+    BOOTSTRAP_RESAMPLES, BOOTSTRAP_SEED, Describe, Paired, WILCOXON_EXACT_MAX, Wilcoxon,
+    WilcoxonMethod, bootstrap_mean_ci, describe, median, paired, quantile_sorted, std_dev,
+    wilcoxon_signed_rank,
+};
+pub use table::{Cells, Table, TableFiles, format_number};
+
+// The harness's types, as the modules of this crate name them.
+use bcbench_harness::{LoggedRun, OutputError, RunRecord, Status, write_atomic};
+
+pub mod figure;
+pub mod logs;
+pub mod stats;
+pub mod table;
