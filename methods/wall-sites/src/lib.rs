@@ -178,6 +178,7 @@ pub fn foot(problem: &Problem, x: Vec2, dr: f64, plane: Plane, min_image: f64) -
         Plane::Auto => plane_shift.max(0.5 * min_image),
         Plane::Shift(_) => plane_shift,
     };
+    let plane_rule = plane;
     let plane = plane_shift;
     let (mirror, mut shifted) = if vertex {
         // The moved lines n_k · (y − x_v) = −plane meet at the moved vertex.
@@ -213,7 +214,19 @@ pub fn foot(problem: &Problem, x: Vec2, dr: f64, plane: Plane, min_image: f64) -
         && let Datum::Neumann { gradient } = vertex_datum(problem, corner.piece)
     {
         let (n1, n2, at) = vertex_normals(problem, corner.piece);
-        shifted = at + solve_normals(n1, n2, -fallback_shift, -fallback_shift);
+        // The moved vertex `at + k u` lies `k` inside both pieces.
+        let u = solve_normals(n1, n2, -1.0, -1.0);
+        let mut k = fallback_shift;
+        if matches!(plane_rule, Plane::Auto) {
+            // No closer than `min_image` to the site: the larger root of |x − at − k u| = m.
+            let w = x - at;
+            let (a, b) = (u.norm_squared(), w.dot(&u));
+            let disc = b * b - a * (w.norm_squared() - min_image * min_image);
+            if disc > 0.0 {
+                k = k.max((b + disc.sqrt()) / a);
+            }
+        }
+        shifted = at + k * u;
         datum = Datum::Neumann { gradient };
         vertex = true;
     }
@@ -313,23 +326,34 @@ pub fn mirror_sites(
     let (mut vertex_feet, mut shepard) = (0usize, 0usize);
     let mut closest_image = f64::INFINITY;
 
+    let no_fluid = |at: Vec2| Error::Unsupported {
+        treatment: spec.treatment.into(),
+        message: format!(
+            "no fluid particle within the kernel radius {radius:.4e} of ({:.6}, {:.6})",
+            at.x, at.y
+        ),
+    };
     for x in dummy_sites(problem, particles, setup.ctx.re) {
-        let foot = foot(problem, x, dr, spec.plane, min_image);
-        vertex_feet += usize::from(foot.vertex);
-        let at = match foot.datum {
-            Datum::Neumann { .. } => {
-                closest_image = closest_image.min((x - foot.shifted).norm());
-                foot.shifted
-            }
-            Datum::Dirichlet { .. } => foot.mirror,
+        let mut foot = foot(problem, x, dr, spec.plane, min_image);
+        let point = |f: &Foot| match f.datum {
+            Datum::Neumann { .. } => f.shifted,
+            Datum::Dirichlet { .. } => f.mirror,
         };
-        let w = weights(at, &mut near).ok_or_else(|| Error::Unsupported {
-            treatment: spec.treatment.into(),
-            message: format!(
-                "no fluid particle within the kernel radius {radius:.4e} of ({:.6}, {:.6})",
-                at.x, at.y
-            ),
-        })?;
+        let mut at = point(&foot);
+        let mut w = weights(at, &mut near).ok_or_else(|| no_fluid(at))?;
+        // Under the derived plane a true mirror image can land where the linear fit is
+        // degenerate (the thin wedge of an acute corner): that site takes the fixed shift of
+        // half the smallest image distance instead, whose point lies deeper in the fluid.
+        if w.shepard && spec.plane == Plane::Auto && matches!(foot.datum, Datum::Neumann { .. }) {
+            let half = Plane::Shift(0.5 * spec.min_image);
+            foot = crate::foot(problem, x, dr, half, min_image);
+            at = point(&foot);
+            w = weights(at, &mut near).ok_or_else(|| no_fluid(at))?;
+        }
+        vertex_feet += usize::from(foot.vertex);
+        if matches!(foot.datum, Datum::Neumann { .. }) {
+            closest_image = closest_image.min((x - at).norm());
+        }
         shepard += usize::from(w.shepard);
         let value = match foot.datum {
             // On a piece x − x_s is along the normal, so g · (x − x_s) = |x − x_s| q; at a
