@@ -1,7 +1,7 @@
 //! The command line: `bcbench run MANIFEST [--shard K/N]`, `bcbench merge OUT SHARD…`,
 //! `bcbench slurm MANIFEST --tasks N`, `bcbench check PAIR…|--all`, `bcbench reproduce`,
-//! `bcbench report`, `bcbench inspect LOG`, `bcbench export-vtk LOG`, `bcbench methods` and
-//! `bcbench cache prune`.
+//! `bcbench report`, `bcbench inspect LOG`, `bcbench export-vtk LOG`, `bcbench methods`,
+//! `bcbench cache prune` and `bcbench compare BASE NEW`.
 
 use std::io::Write;
 use std::path::PathBuf;
@@ -11,6 +11,7 @@ use bcbench_harness::{
     Shard, Store, check_command, diagnostics, input_error, inspect, progress_bar, prune_cache,
     run_experiment_with, run_shard, summary, verify_log_in_set, with_threads,
 };
+use bcbench_harness::{TAGS_DIR, Tag, TagStage};
 use bcbench_sun2023::ReproduceOptions;
 use clap::{Parser, Subcommand};
 
@@ -54,6 +55,10 @@ pub enum Command {
         /// format under DIR/<case_id>/ (such cases are computed, not read from the cache).
         #[arg(long, value_name = "DIR", conflicts_with = "shard")]
         export_matrix: Option<PathBuf>,
+        /// Keep the run's outputs as the stored baseline NAME in DIR/../runs/NAME (with the
+        /// code version and host), for `bcbench compare`; an existing tag is refused.
+        #[arg(long, value_name = "NAME", value_parser = parse_tag, conflicts_with = "shard")]
+        tag: Option<Tag>,
     },
     /// Merge the output directories of `run --shard` into OUT/runs.{csv,parquet,mcap}, in the
     /// manifest's case order; fails, listing them, if some cases are in no shard.
@@ -91,6 +96,9 @@ pub enum Command {
         /// Worker threads [default: one per core]; results do not depend on it.
         #[arg(long, value_name = "N", value_parser = clap::value_parser!(u16).range(1..))]
         threads: Option<u16>,
+        /// Keep every study's outputs as the stored baseline NAME in RESULTS/runs/NAME.
+        #[arg(long, value_name = "NAME", value_parser = parse_tag)]
+        tag: Option<Tag>,
     },
     /// Rebuild the tables, figures and paper/REPRODUCTION.md from the stored run logs, without
     /// solving anything.
@@ -99,6 +107,11 @@ pub enum Command {
         #[command(flatten)]
         dirs: ReproduceDirs,
     },
+    /// Compare two runs case by case (matched by experiment, problem, label, resolution,
+    /// layout, offset and seed): cases on one side only, every changed metric with NEW/BASE,
+    /// the change of each series' global order, and a summary, worst regressions first.
+    /// Exits 0, or 1 when a gate of --gates is breached, or 2 when an input cannot be read.
+    Compare(crate::compare::CompareArgs),
     /// List the runs of a run log (runs.mcap): one line per run.
     Inspect {
         /// The log.
@@ -165,6 +178,11 @@ pub struct ReproduceDirs {
     pub paper: PathBuf,
 }
 
+/// A tag name from the command line.
+fn parse_tag(text: &str) -> Result<Tag, String> {
+    Tag::parse(text).map_err(|e| e.to_string())
+}
+
 impl ReproduceDirs {
     fn options(&self, cache: bool) -> ReproduceOptions {
         ReproduceOptions {
@@ -174,6 +192,7 @@ impl ReproduceDirs {
             paper: self.paper.clone(),
             cache,
             threads: None,
+            tag: None,
         }
     }
 }
@@ -219,9 +238,11 @@ pub fn execute(cli: &Cli, out: &mut dyn Write) -> Result<(), Error> {
             dirs,
             no_cache,
             threads,
+            tag,
         } => {
             let options = ReproduceOptions {
                 threads: *threads,
+                tag: tag.clone(),
                 ..dirs.options(!*no_cache)
             };
             bcbench_sun2023::reproduce(&options, &registry, out)
@@ -236,6 +257,7 @@ pub fn execute(cli: &Cli, out: &mut dyn Write) -> Result<(), Error> {
             write!(out, "{text}")?;
             Ok(())
         }
+        Command::Compare(args) => crate::compare::run(args, out),
         Command::Merge {
             out: dir,
             shards,
@@ -252,11 +274,19 @@ pub fn execute(cli: &Cli, out: &mut dyn Write) -> Result<(), Error> {
             cache,
             shard,
             export_matrix,
+            tag,
         } => {
             let manifest = Manifest::load(manifest, &registry)?;
             let dir = dir
                 .clone()
                 .unwrap_or_else(|| PathBuf::from("results").join(&manifest.experiment.name));
+            // Tags sit beside the cache: results/<name> -> results/runs/<tag>. An existing
+            // tag stops the run before any case.
+            let tags = dir.parent().unwrap_or(&dir).join(TAGS_DIR);
+            let mut stage = tag
+                .as_ref()
+                .map(|t| TagStage::begin(&tags, t))
+                .transpose()?;
             let bar = progress_bar(
                 crate::commands::case_count(&manifest, &registry, *shard),
                 "",
@@ -338,6 +368,11 @@ pub fn execute(cli: &Cli, out: &mut dyn Write) -> Result<(), Error> {
                 log.display(),
                 dir.join(bcbench_harness::OUTPUTS_FILE).display()
             )?;
+            if let (Some(mut stage), Some(tag)) = (stage.take(), tag) {
+                stage.add(&dir)?;
+                let at = stage.commit(registry.code_version())?;
+                writeln!(out, "tagged `{tag}`: {}", at.display())?;
+            }
             Ok(())
         }
     }

@@ -17,6 +17,7 @@ pub const CODE_VERSION: &str = env!("BCBENCH_SOURCE_HASH");
 
 mod cli;
 mod commands;
+mod compare;
 
 include!(concat!(env!("OUT_DIR"), "/plugins.rs"));
 

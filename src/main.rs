@@ -22,7 +22,10 @@ fn main() -> ExitCode {
         Err(e) => {
             // The library's errors already carry their causes in their messages.
             eprintln!("error: {e}");
-            ExitCode::FAILURE
+            let code = e
+                .downcast_ref::<bcbench_harness::Error>()
+                .map_or(1, bcbench_harness::Error::exit_code);
+            ExitCode::from(code)
         }
     }
 }

@@ -273,6 +273,11 @@ impl<'d, 'i> Node<'d, 'i> {
         self.doc.error(self.value.span(), &self.path, message)
     }
 
+    /// The one-based line where the value starts.
+    pub(crate) fn line(&self) -> usize {
+        self.doc.position(self.value.span().start).0
+    }
+
     fn wrong_type(&self, expected: &str) -> ManifestError {
         self.error(format!(
             "expected {expected}, found {}",

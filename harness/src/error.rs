@@ -1,7 +1,8 @@
 //! The harness's error type.
 
 use crate::{
-    ManifestError, MergeError, OutDirError, OutputError, PruneError, RegistryError, VtkError,
+    CompareError, GatesError, ManifestError, MergeError, OutDirError, OutputError, PruneError,
+    RegistryError, TagError, VtkError,
 };
 
 /// Everything that stops a harness command (a failing case does not: it is recorded).
@@ -51,6 +52,25 @@ pub enum Error {
     /// Writing to the terminal failed.
     #[error("cannot write the summary: {0}")]
     Terminal(#[from] std::io::Error),
+    /// `bcbench compare`: a side cannot be read (a missing, damaged or unreadable input).
+    #[error(transparent)]
+    Compare(#[from] CompareError),
+    /// `bcbench compare --gates`: the gates file is unreadable or invalid.
+    #[error(transparent)]
+    Gates(#[from] GatesError),
+    /// `bcbench compare --gates`: gates are breached (the comparison lists each breach).
+    #[error(
+        "{breaches} gate breaches of {gates} gates (listed above with case, metric, base, new, ratio and limit)"
+    )]
+    GatesBreached {
+        /// Breaches.
+        breaches: usize,
+        /// Gates in the file.
+        gates: usize,
+    },
+    /// A run cannot be tagged (a bad or existing tag name, or its outputs).
+    #[error("tag: {0}")]
+    Tag(#[from] TagError),
     /// `bcbench check`: some supported conformance checks failed (the scorecard says which).
     #[error("{failed} of {checks} conformance checks failed")]
     ChecksFailed {
@@ -59,4 +79,16 @@ pub enum Error {
         /// Checks run, skipped ones included.
         checks: usize,
     },
+}
+
+impl Error {
+    /// The process exit status for this error: 2 for an input of `compare` that cannot be
+    /// read (a run, a tag or a gates file), 1 for everything else (a breached gate, a failed
+    /// check, an invalid manifest, …).
+    pub fn exit_code(&self) -> u8 {
+        match self {
+            Self::Compare(_) | Self::Gates(_) => 2,
+            _ => 1,
+        }
+    }
 }

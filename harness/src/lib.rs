@@ -16,7 +16,9 @@
 //! - [`write_log`] / [`read_log`]: the MCAP run log `runs.mcap` (records and point fields);
 //! - [`export_vtk`]: a run log as VTK files for ParaView;
 //! - [`run_checks`]: the conformance battery on method pairs, judged into a [`Scorecard`];
-//! - [`summary`]: the convergence tables printed after a run.
+//! - [`summary`]: the convergence tables printed after a run;
+//! - [`compare`](mod@compare): two runs (directories or stored [`Tag`]s) case by case, with
+//!   regression [`Gates`]; [`TagStage`]: a run's outputs kept under a name.
 #![deny(missing_docs)]
 
 pub use case::{
@@ -26,6 +28,11 @@ pub use check::{
     Bands, Battery, CheckKind, CheckResult, Counts, Declared, Judgement, KnownLimitation, Pair,
     ReportFormat, Scorecard, Verdict, all_pairs, case_count, check_command, run_checks,
     validate_pair,
+};
+pub use compare::{
+    Breach, CaseDiff, CaseKey, Change, CompareError, CompareFormat, Comparison, Gate, GateOutcome,
+    Gates, GatesError, Metric, MetricDiff, MetricKind, RunSource, SeriesDiff, Side, Tolerances,
+    compare, load_run_dir, load_side, render as render_comparison,
 };
 pub use convergence::{Series, fill_orders, series};
 pub use error::Error;
@@ -67,10 +74,15 @@ pub use store::{
     CacheStats, RECORD_DIGEST_KEY, Store, StoreError, key_of, run_cached, write_atomic,
 };
 pub use summary::{StatusCounts, diagnostics, summary};
+pub use tags::{
+    MAX_TAG_BYTES, TAG_FILE, TAGS_DIR, Tag, TagError, TagInfo, TagStage, TaggedRun, read_tag,
+    stored_tags, tag_dir,
+};
 pub use vtk::{VtkError, VtkFiles, export_vtk};
 
 mod case;
 mod check;
+pub mod compare;
 mod convergence;
 mod document;
 mod error;
@@ -91,6 +103,7 @@ mod shard;
 mod slurm;
 mod store;
 mod summary;
+mod tags;
 mod vtk;
 
 /// A registry of the plugin crates the harness's tests depend on.

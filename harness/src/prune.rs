@@ -73,7 +73,8 @@ pub fn prune_cache(dir: &Path, current: &str) -> Result<PruneStats, PruneError> 
         .map_err(io(dir))?
         .flatten()
         .map(|e| e.path())
-        .filter(|p| p.is_dir())
+        // A stored tag (results/runs/<tag>) is never a cache shard.
+        .filter(|p| p.is_dir() && !p.join(crate::TAG_FILE).exists())
         .collect();
     shards.sort();
     for shard in shards {

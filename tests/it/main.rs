@@ -5,6 +5,7 @@ mod binary;
 mod check;
 mod code_version;
 mod common;
+mod compare;
 mod determinism;
 mod end_to_end;
 mod failures;

@@ -93,6 +93,7 @@ fn report_and_reproduce_read_merged_directories() {
         paper: dir.join("paper"),
         cache: true,
         threads: Some(2),
+        tag: None,
     };
     // Each experiment in two shards sharing results/cache, merged into results/<name>; the
     // reviewer's studies where the tiny set has them.

@@ -38,6 +38,8 @@ pub struct ReproduceOptions {
     pub cache: bool,
     /// Worker threads (`None`: one per core); results do not depend on it.
     pub threads: Option<u16>,
+    /// Keep every study's outputs as this stored baseline (`results/runs/<tag>`).
+    pub tag: Option<bcbench_harness::Tag>,
 }
 
 impl Default for ReproduceOptions {
@@ -49,6 +51,7 @@ impl Default for ReproduceOptions {
             paper: "paper".into(),
             cache: true,
             threads: None,
+            tag: None,
         }
     }
 }
@@ -96,6 +99,11 @@ pub fn reproduce(
         )
         .map(|name| Manifest::load(&path(name), registry))
         .collect::<Result<Vec<_>, _>>()?;
+    // An existing tag stops the run before any case.
+    let tags = options.results.join(bcbench_harness::TAGS_DIR);
+    let mut stage = (options.tag.as_ref())
+        .map(|t| bcbench_harness::TagStage::begin(&tags, t))
+        .transpose()?;
     let start = Instant::now();
     let mut beyond_s = 0.0;
     for manifest in &manifests {
@@ -122,6 +130,9 @@ pub fn reproduce(
         for w in &stats.warnings {
             eprintln!("warning: {w}");
         }
+        if let Some(stage) = &mut stage {
+            stage.add(&dir)?;
+        }
         let ok = runs.iter().filter(|r| r.0.status == Status::Ok).count();
         writeln!(
             out,
@@ -138,6 +149,10 @@ pub fn reproduce(
         "experiments: {:.2} s in all, {beyond_s:.2} s of them for the studies beyond the paper",
         start.elapsed().as_secs_f64()
     )?;
+    if let (Some(stage), Some(tag)) = (stage, &options.tag) {
+        let at = stage.commit(registry.code_version())?;
+        writeln!(out, "tagged `{tag}`: {}", at.display())?;
+    }
     report(options, registry, out)
 }
 
@@ -210,6 +225,7 @@ mod tests {
             paper: root.join("paper"),
             cache: true,
             threads: Some(2),
+            tag: None,
         };
         let registry = crate::test_registry();
         let mut out = Vec::new();
