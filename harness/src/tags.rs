@@ -18,7 +18,9 @@ use std::path::{Path, PathBuf};
 
 use serde::{Deserialize, Serialize};
 
-use crate::{OUTPUTS_FILE, RUN_FILES, host_name, verify_output_set};
+use crate::{
+    InputError, InputKind, OUTPUTS_FILE, RUN_FILES, host_name, read_input, verify_output_set,
+};
 
 /// The file naming a tag directory's content.
 pub const TAG_FILE: &str = "tag.json";
@@ -26,8 +28,11 @@ pub const TAG_FILE: &str = "tag.json";
 pub const TAGS_DIR: &str = "runs";
 /// The longest tag name, in bytes.
 pub const MAX_TAG_BYTES: usize = 64;
-/// The largest [`TAG_FILE`] read.
-pub const MAX_TAG_FILE_BYTES: u64 = 1 << 20;
+/// [`TAG_FILE`] as an input: a few lines per run, at most 1 MiB.
+pub const TAG_INPUT: InputKind = InputKind {
+    what: "tag file",
+    default_cap: 1 << 20,
+};
 /// The most runs (experiments) one tag holds.
 pub const MAX_TAG_RUNS: usize = 1000;
 
@@ -68,6 +73,9 @@ pub enum TagError {
         /// The I/O error.
         source: std::io::Error,
     },
+    /// A tag file cannot be read (missing, not a file, too large).
+    #[error(transparent)]
+    Read(#[from] InputError),
     /// A tag directory or the run to tag is not what it should be.
     #[error("{}: {message}", path.display())]
     Invalid {
@@ -174,13 +182,7 @@ pub fn read_tag(dir: &Path) -> Result<TagInfo, TagError> {
         path: file.clone(),
         message,
     };
-    let len = std::fs::metadata(&file).map_err(io(&file))?.len();
-    if len > MAX_TAG_FILE_BYTES {
-        return Err(invalid(format!(
-            "{len} bytes; a tag file is at most {MAX_TAG_FILE_BYTES}"
-        )));
-    }
-    let bytes = std::fs::read(&file).map_err(io(&file))?;
+    let bytes = read_input(&file, TAG_INPUT)?;
     let info: TagInfo = serde_json::from_slice(&bytes)
         .map_err(|e| invalid(format!("not a valid {TAG_FILE}: {e}")))?;
     if info.runs.len() > MAX_TAG_RUNS {

@@ -32,11 +32,9 @@ use std::path::{Path, PathBuf};
 use serde::{Deserialize, Serialize};
 
 use super::{CaseKey, Comparison, Metric, MetricKind, ratio};
-use crate::ManifestError;
 use crate::document::{Document, Node, list};
+use crate::{InputError, InputKind, ManifestError, read_text};
 
-/// The largest gates file read.
-pub const MAX_GATES_BYTES: u64 = 1 << 20;
 /// The most gates one file may hold.
 const MAX_GATES: usize = 10_000;
 /// The default `min_seconds` of a timing gate.
@@ -61,14 +59,9 @@ const GATE_KEYS: [&str; 5] = [
 /// A gates file that cannot be used.
 #[derive(Debug, thiserror::Error)]
 pub enum GatesError {
-    /// The file cannot be read, or is not UTF-8 text of a sensible size.
-    #[error("gates file {}: {message}", file.display())]
-    Read {
-        /// The file.
-        file: PathBuf,
-        /// Why.
-        message: String,
-    },
+    /// The file cannot be read, is too large, or is not UTF-8 text.
+    #[error(transparent)]
+    Read(#[from] InputError),
     /// The content is invalid. The error names the file, line, column and key and says what
     /// is valid; it is the manifest reader's located error, as the same TOML reader reads
     /// this file.
@@ -180,39 +173,11 @@ impl GateOutcome {
     }
 }
 
-fn read_error(file: &Path, message: String) -> GatesError {
-    GatesError::Read {
-        file: file.to_path_buf(),
-        message,
-    }
-}
-
 impl Gates {
-    /// Reads and validates the gates file at `path` (at most [`MAX_GATES_BYTES`]).
+    /// Reads and validates the gates file at `path` (through the bounded reader, at most
+    /// the cap of [`InputKind::GATES`]).
     pub fn load(path: &Path) -> Result<Self, GatesError> {
-        let meta = std::fs::metadata(path).map_err(|e| read_error(path, e.to_string()))?;
-        if meta.is_dir() {
-            return Err(read_error(path, "is a directory; give a TOML file".into()));
-        }
-        if meta.len() > MAX_GATES_BYTES {
-            return Err(read_error(
-                path,
-                format!(
-                    "{} bytes; a gates file is at most {MAX_GATES_BYTES}",
-                    meta.len()
-                ),
-            ));
-        }
-        let bytes = std::fs::read(path).map_err(|e| read_error(path, e.to_string()))?;
-        let text = String::from_utf8(bytes).map_err(|e| {
-            read_error(
-                path,
-                format!(
-                    "not UTF-8 text (invalid byte at offset {}); save it as UTF-8",
-                    e.utf8_error().valid_up_to()
-                ),
-            )
-        })?;
+        let text = read_text(path, InputKind::GATES)?;
         Self::parse(path, text.strip_prefix('\u{feff}').unwrap_or(&text))
     }
 

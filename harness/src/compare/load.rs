@@ -6,15 +6,10 @@ use std::path::{Path, PathBuf};
 use serde::{Deserialize, Serialize};
 
 use crate::tags::{TAG_FILE, Tag, TagError, read_tag, stored_tags, tag_dir};
-use crate::{OUTPUTS_FILE, OutDirError, OutputError, RUN_FILES, RunRecord, read_runs};
+use crate::{InputError, InputKind, OUTPUTS_FILE, OutDirError, OutputError, RunRecord, read_runs};
 
-/// The largest run file (`runs.parquet`, `runs.mcap`, …) `compare` reads: 4 GiB. The
-/// output-set check reads each file whole to hash it, so the size is checked first.
-pub const MAX_RUN_FILE_BYTES: u64 = 4 << 30;
 /// The most records one run directory may hold.
 pub const MAX_RECORDS: usize = 10_000_000;
-/// The largest `outputs.json` read.
-const MAX_OUTPUTS_BYTES: u64 = 1 << 20;
 
 /// A side of a comparison cannot be read.
 #[derive(Debug, thiserror::Error)]
@@ -100,19 +95,26 @@ pub fn load_run_dir(dir: &Path) -> Result<(RunSource, Vec<RunRecord>), CompareEr
     if !dir.is_dir() {
         return Err(input(dir, "not a directory; give a run directory or a tag"));
     }
-    for (file, cap) in RUN_FILES
-        .iter()
-        .map(|f| (*f, MAX_RUN_FILE_BYTES))
-        .chain([(OUTPUTS_FILE, MAX_OUTPUTS_BYTES)])
-    {
+    // The output-set check reads each file whole to hash it: each size is checked first
+    // against the cap of its kind of input.
+    let kinds = [
+        ("runs.csv", InputKind::RUN_TABLE),
+        ("runs.parquet", InputKind::RUN_TABLE),
+        ("runs.mcap", InputKind::RUN_LOG),
+        (OUTPUTS_FILE, InputKind::OUTPUT_SET),
+    ];
+    for (file, kind) in kinds {
         let path = dir.join(file);
         if let Ok(meta) = std::fs::metadata(&path)
-            && meta.len() > cap
+            && meta.len() > kind.cap()
         {
-            return Err(input(
-                &path,
-                format!("{} bytes; compare reads at most {cap} bytes", meta.len()),
-            ));
+            let e = InputError::TooLarge {
+                what: kind.what,
+                file: path.clone(),
+                size: Some(meta.len()),
+                cap: kind.cap(),
+            };
+            return Err(input(&path, e.to_string()));
         }
     }
     let set = match crate::verify_output_set(dir) {

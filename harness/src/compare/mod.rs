@@ -19,8 +19,8 @@ use serde::{Deserialize, Serialize};
 
 use crate::{RunRecord, Status, series};
 
-pub use gates::{Breach, Gate, GateOutcome, Gates, GatesError, MAX_GATES_BYTES};
-pub use load::{CompareError, MAX_RUN_FILE_BYTES, RunSource, Side, load_run_dir, load_side};
+pub use gates::{Breach, Gate, GateOutcome, Gates, GatesError};
+pub use load::{CompareError, RunSource, Side, load_run_dir, load_side};
 pub use matching::CaseKey;
 pub use metrics::{
     Change, ERROR_RTOL, Metric, MetricKind, ORDER_ATOL, Tolerances, judge, median, ratio,
