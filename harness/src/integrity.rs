@@ -20,6 +20,18 @@ use crate::{LogError, RunRecord};
 /// is an error that says which check failed.
 pub fn verify_mcap(bytes: &[u8]) -> Result<(), LogError> {
     use mcap::sans_io::{LinearReadEvent, LinearReader, LinearReaderOptions};
+    if !bytes.starts_with(MCAP_MAGIC) {
+        let what = if bytes.is_empty() {
+            "it is empty".to_string()
+        } else if MCAP_MAGIC.starts_with(bytes) {
+            format!("it holds only {} bytes", bytes.len())
+        } else {
+            "it does not begin with the MCAP magic bytes `\\x89MCAP0\\r\\n`".to_string()
+        };
+        return Err(LogError::Format(format!(
+            "not an MCAP file: {what}; give a run log (runs.mcap) written by bcbench"
+        )));
+    }
     let options = LinearReaderOptions::default()
         .with_validate_chunk_crcs(true)
         .with_prevalidate_chunk_crcs(true)
@@ -45,6 +57,9 @@ pub fn verify_mcap(bytes: &[u8]) -> Result<(), LogError> {
     }
     Ok(())
 }
+
+/// The first bytes of every MCAP file (version 0).
+pub const MCAP_MAGIC: &[u8] = b"\x89MCAP0\r\n";
 
 /// The SHA-256 of `bytes`, as 64 lowercase hex digits.
 pub fn sha256_hex(bytes: &[u8]) -> String {
@@ -145,6 +160,22 @@ mod tests {
         assert!(verify_mcap(&longer).is_err());
         assert!(verify_mcap(&bytes[..bytes.len() - 1]).is_err());
         assert!(verify_mcap(&[]).is_err());
+    }
+
+    #[test]
+    fn a_file_that_is_not_mcap_says_so() {
+        for bad in [
+            &b"runs,csv\n1,2\n"[..],
+            b"",
+            b"\x89MC",
+            b"PAR1\x00\x00\x00\x00",
+        ] {
+            let e = verify_mcap(bad).unwrap_err().to_string();
+            assert!(
+                e.contains("not an MCAP file") && !e.contains("middle of a record"),
+                "{e}"
+            );
+        }
     }
 
     #[test]

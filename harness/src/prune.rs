@@ -8,6 +8,11 @@
 //! nothing. Entries that cannot be read (corrupt, or without the metadata) are removed too:
 //! they would be recomputed anyway. Temporaries of dead processes go as well. Files that are
 //! not cache entries are left alone.
+//!
+//! Only a bcbench cache is pruned: a directory holding at least one entry
+//! `XX/<key>.mcap` (`XX` the key's first two hex digits, the key 64 hex digits). Another
+//! directory is refused before anything in it is touched, and only the two-hex-digit
+//! subdirectories of a cache are looked into (and removed once emptied).
 
 use std::path::{Path, PathBuf};
 
@@ -35,14 +40,40 @@ pub enum PruneError {
         /// The I/O error.
         source: std::io::Error,
     },
+    /// The directory is not a bcbench result cache.
+    #[error(
+        "cache directory {}: not a bcbench result cache (no entry XX/<key>.mcap in it), so \
+         nothing in it is touched; give the cache directory (such as results/cache)",
+        path.display()
+    )]
+    NotACache {
+        /// The directory given.
+        path: PathBuf,
+    },
 }
 
+/// Whether `name` is a shard directory of the cache: two lowercase hex digits.
+fn is_shard_name(name: &str) -> bool {
+    name.len() == 2
+        && name
+            .bytes()
+            .all(|b| b.is_ascii_digit() || (b'a'..=b'f').contains(&b))
+}
+
+/// Whether `path` is a cache entry: `XX/<key>.mcap` inside a shard directory `XX` that
+/// begins its 64-hex-digit key.
 fn is_entry(path: &Path) -> bool {
     let Some(name) = path.file_name().and_then(|n| n.to_str()) else {
         return false;
     };
-    name.strip_suffix(".mcap")
-        .is_some_and(|key| key.len() == 64 && key.bytes().all(|b| b.is_ascii_hexdigit()))
+    let shard = path
+        .parent()
+        .and_then(Path::file_name)
+        .and_then(|n| n.to_str())
+        .unwrap_or_default();
+    name.strip_suffix(".mcap").is_some_and(|key| {
+        key.len() == 64 && key.bytes().all(|b| b.is_ascii_hexdigit()) && key.starts_with(shard)
+    })
 }
 
 fn is_dead_temporary(path: &Path) -> bool {
@@ -54,9 +85,7 @@ fn is_dead_temporary(path: &Path) -> bool {
     };
     let parts: Vec<&str> = stem.rsplitn(3, '.').collect();
     match parts.as_slice() {
-        [_, pid, _] => pid
-            .parse::<u32>()
-            .is_ok_and(|p| !crate::outdir::pid_alive(p)),
+        [_, pid, _] => pid.parse::<u32>().is_ok_and(|p| !crate::pid_alive(p)),
         _ => false,
     }
 }
@@ -72,10 +101,27 @@ pub fn prune_cache(dir: &Path, current: &str) -> Result<PruneStats, PruneError> 
     let mut shards: Vec<PathBuf> = std::fs::read_dir(dir)
         .map_err(io(dir))?
         .flatten()
+        .filter(|e| e.file_type().is_ok_and(|t| t.is_dir()))
+        .filter(|e| is_shard_name(&e.file_name().to_string_lossy()))
         .map(|e| e.path())
-        .filter(|p| p.is_dir())
         .collect();
     shards.sort();
+    let holds_an_entry = shards.iter().any(|s| {
+        std::fs::read_dir(s)
+            .into_iter()
+            .flatten()
+            .flatten()
+            .any(|e| is_entry(&e.path()))
+    });
+    if !holds_an_entry {
+        let empty = std::fs::read_dir(dir).map_err(io(dir))?.next().is_none();
+        if empty {
+            return Ok(stats);
+        }
+        return Err(PruneError::NotACache {
+            path: dir.to_path_buf(),
+        });
+    }
     for shard in shards {
         let mut files: Vec<PathBuf> = std::fs::read_dir(&shard)
             .map_err(io(&shard))?
@@ -155,6 +201,49 @@ mod tests {
             .unwrap_err()
             .to_string();
         assert!(e.contains("cache directory"), "{e}");
+        let _ = std::fs::remove_dir_all(&dir);
+    }
+
+    #[test]
+    fn a_directory_that_is_not_a_cache_is_refused_and_left_alone() {
+        let dir = std::env::temp_dir().join(format!("bcbench-prune-not-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&dir);
+        // What a user's directory may hold: an empty folder, a dead temporary, a file named
+        // like an entry outside a shard directory, and one in a folder of another name.
+        for sub in ["photos", "ab", "src"] {
+            std::fs::create_dir_all(dir.join(sub)).unwrap();
+        }
+        let dead = 4_194_304 + 23;
+        std::fs::write(dir.join("src").join(format!(".main.rs.{dead}.1.tmp")), b"x").unwrap();
+        std::fs::write(
+            dir.join("src").join(format!("{}.mcap", "cd".repeat(32))),
+            b"x",
+        )
+        .unwrap();
+        std::fs::write(dir.join("ab").join("notes.txt"), b"x").unwrap();
+        let before = |d: &Path| {
+            let mut v: Vec<PathBuf> = std::fs::read_dir(d)
+                .unwrap()
+                .flatten()
+                .flat_map(|e| {
+                    let p = e.path();
+                    let mut v = vec![p.clone()];
+                    if p.is_dir() {
+                        v.extend(std::fs::read_dir(&p).unwrap().flatten().map(|e| e.path()));
+                    }
+                    v
+                })
+                .collect();
+            v.sort();
+            v
+        };
+        let listing = before(&dir);
+        let e = prune_cache(&dir, "x").unwrap_err().to_string();
+        assert!(e.contains("not a bcbench result cache"), "{e}");
+        assert_eq!(before(&dir), listing, "nothing touched");
+        // An empty directory: nothing to do.
+        let empty = dir.join("photos");
+        assert_eq!(prune_cache(&empty, "x").unwrap(), PruneStats::default());
         let _ = std::fs::remove_dir_all(&dir);
     }
 }
