@@ -8,8 +8,8 @@ use std::path::PathBuf;
 
 use bcbench_harness::{
     Error, LogError, Manifest, OutputError, Pair, PluginKind, ReportFormat, RunOptions, RunRecord,
-    Shard, Store, check_command, diagnostics, input_error, inspect, progress_bar, prune_cache,
-    run_experiment_with, run_shard, summary, verify_log_in_set, with_threads,
+    Shard, Store, check_command, diagnostics, input_error, inspect, log_notes, progress_bar,
+    prune_cache, run_experiment_with, run_shard, summary, with_threads,
 };
 use bcbench_sun2023::ReproduceOptions;
 use clap::{Parser, Subcommand};
@@ -228,12 +228,13 @@ pub fn execute(cli: &Cli, out: &mut dyn Write) -> Result<(), Error> {
         }
         Command::Report { dirs } => bcbench_sun2023::report(&dirs.options(true), &registry, out),
         Command::Inspect { file } => {
-            verify_log_in_set(file)?;
+            let notes = log_notes(file, registry.code_version())?;
             let text = inspect(file).map_err(|e| match e {
                 LogError::Io { path, source } => Error::Input(OutputError::Io { path, source }),
                 e => input_error(file, e),
             })?;
             write!(out, "{text}")?;
+            notes.iter().try_for_each(|n| writeln!(out, "note: {n}"))?;
             Ok(())
         }
         Command::Merge {

@@ -70,6 +70,17 @@ pub fn merge(
     out: &mut dyn Write,
 ) -> Result<(), Error> {
     let report = merge_shards(shards, dir, allow_missing)?;
+    for w in &report.warnings {
+        eprintln!("warning: {w}");
+    }
+    if report.code_version != crate::CODE_VERSION {
+        eprintln!(
+            "warning: the shards' runs are of code version `{}`; this binary is code version \
+             `{}` (the merge keeps theirs)",
+            report.code_version,
+            crate::CODE_VERSION
+        );
+    }
     writeln!(
         out,
         "experiment `{}`: merged {} of {} cases from {} shard directories ({} duplicates dropped)",
@@ -81,8 +92,10 @@ pub fn merge(
     )?;
     if !report.missing.is_empty() {
         eprintln!(
-            "warning: {} cases were delivered by no shard (--allow-missing):",
-            report.missing.len()
+            "warning: {} cases were delivered by no shard (--allow-missing); the merged set \
+             is marked partial in {}:",
+            report.missing.len(),
+            dir.join(bcbench_harness::OUTPUTS_FILE).display()
         );
         for m in &report.missing {
             eprintln!("  {}", m.describe());
@@ -90,10 +103,11 @@ pub fn merge(
     }
     writeln!(
         out,
-        "wrote {}, {} and {}",
+        "wrote {}, {}, {} and {}",
         dir.join("runs.csv").display(),
         dir.join("runs.parquet").display(),
-        dir.join("runs.mcap").display()
+        dir.join("runs.mcap").display(),
+        dir.join(bcbench_harness::OUTPUTS_FILE).display()
     )?;
     Ok(())
 }

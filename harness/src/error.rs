@@ -40,8 +40,12 @@ pub enum Error {
         /// The pool builder's message.
         message: String,
     },
-    /// The `--export-matrix` directory cannot be created.
-    #[error("cannot create the matrix export directory {}: {message}", dir.display())]
+    /// The `--export-matrix` directory cannot be created or written in.
+    #[error(
+        "output directory {}: cannot use it for --export-matrix: {message}; give a writable \
+         directory",
+        dir.display()
+    )]
     Export {
         /// The directory.
         dir: std::path::PathBuf,

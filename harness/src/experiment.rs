@@ -11,7 +11,7 @@ use indicatif::{ProgressBar, ProgressStyle};
 
 use crate::{
     CacheStats, Error, LoggedRun, Manifest, OutputDir, OutputError, Registry, RunOptions,
-    RunRecord, Store, run_cached,
+    RunRecord, SetInfo, Store, manifest_hash, run_cached,
 };
 
 /// An error of the log layer at `path`, as a harness error.
@@ -112,8 +112,8 @@ pub fn run_experiment(
 }
 
 /// [`run_experiment`] with every [`RunOptions`] (fields are always kept, for the logs).
-/// With [`RunOptions::export_matrix`], the directory is created first, so an unusable one
-/// stops the run before any case.
+/// With [`RunOptions::export_matrix`], the directory is created and a file is written in it
+/// first, so an unusable or unwritable one stops the run before any case.
 pub fn run_experiment_with(
     manifest: &Manifest,
     registry: &Registry,
@@ -122,10 +122,17 @@ pub fn run_experiment_with(
     options: &RunOptions<'_>,
 ) -> Result<(Vec<LoggedRun>, CacheStats), Error> {
     if let Some(export) = options.export_matrix {
-        std::fs::create_dir_all(export).map_err(|e| Error::Export {
+        let refuse = |e: std::io::Error| Error::Export {
             dir: export.to_path_buf(),
             message: e.to_string(),
+        };
+        std::fs::create_dir_all(export).map_err(refuse)?;
+        let probe = export.join(format!(".bcbench-probe.{}.tmp", std::process::id()));
+        std::fs::write(&probe, b"").map_err(|e| Error::Export {
+            dir: export.to_path_buf(),
+            message: format!("cannot write in it ({e})"),
         })?;
+        let _ = std::fs::remove_file(&probe);
     }
     let out = OutputDir::open(dir)?;
     let cases = manifest.cases();
@@ -134,7 +141,13 @@ pub fn run_experiment_with(
         ..*options
     };
     let (runs, mut stats) = run_cached(&cases, registry, store, &options);
-    out.write_set(&runs, registry.code_version(), &manifest.experiment.name)?;
+    let info = SetInfo {
+        experiment: &manifest.experiment.name,
+        code_version: registry.code_version(),
+        manifest_hash: manifest_hash(runs.iter().map(|r| r.0.case_id.as_str())),
+        partial: None,
+    };
+    out.write_set(&runs, &info, &[])?;
     let mut warnings = out.warnings.clone();
     warnings.append(&mut stats.warnings);
     stats.warnings = warnings;

@@ -10,6 +10,9 @@
 //!   [`RunFields`]), bit-identical for any thread count;
 //! - [`run_cached`] / [`Store`]: the result cache, keyed by the inputs and the code version;
 //! - [`run_experiment`]: a manifest's cases through the cache into an output directory;
+//! - [`OutputDir`] / [`write_tree`]: the one writer of output sets (lock, staging, set
+//!   manifest last); [`verify_output_set`] / [`check_results`]: a set read back, and bound
+//!   to its manifest;
 //! - [`run_shard`] / [`merge_shards`]: a cost-balanced share of those cases on one machine,
 //!   and the shares merged back into one output; [`slurm_scripts`]: a Slurm job array for it;
 //! - [`write_runs`] / [`read_runs`]: `runs.csv` and `runs.parquet`;
@@ -33,7 +36,10 @@ pub use experiment::{
     THREADS_PER_CORE, input_error, max_threads, output_error, progress_bar, run_experiment,
     run_experiment_with, with_threads,
 };
-pub use integrity::{record_digest, sha256_hex, verify_mcap};
+pub use integrity::{MCAP_MAGIC, record_digest, sha256_hex, verify_mcap};
+pub use lock::{
+    DirLock, LOCK_FILE, UNREADABLE_LOCK_GRACE_S, clean_dead_temporaries, host_name, pid_alive,
+};
 pub use manifest::{ExperimentInfo, MAX_MANIFEST_BYTES, Manifest, ManifestError};
 pub use mcap_log::{
     FIELDS_TOPIC, LogError, LoggedRun, METADATA_NAME, PROBE_KIND, RUNS_TOPIC, decode_log,
@@ -42,11 +48,11 @@ pub use mcap_log::{
 };
 pub use merge::{MergeError, MergeReport, merge_shards};
 pub use outdir::{
-    EXPERIMENT_KEY, LOCK_FILE, MANIFEST_HASH_KEY, OUTPUTS_FILE, OutDirError, OutputDir,
-    OutputEntry, OutputSet, RUN_FILES, host_name, manifest_hash, pid_alive, verify_log_in_set,
-    verify_output_set,
+    EXPERIMENT_KEY, FAULT_ENOSPC_ENV, MANIFEST_HASH_KEY, OUTPUTS_FILE, OutDirError, OutputDir,
+    REPORT_INDEX, REPORT_SET_FILE, RUN_FILES, Staging, write_tree,
 };
 pub use output::{OutputError, OutputFiles, read_runs, runs_frame, write_runs};
+pub use outset::{FileSet, OutputEntry, OutputSet, Partial, SetInfo, manifest_hash};
 pub use provenance::Provenance;
 pub use prune::{PruneError, PruneStats, prune_cache};
 pub use record::{
@@ -56,8 +62,8 @@ pub use record::{
 pub use registry::{Built, PluginKind, Registry, RegistryError};
 pub use runner::{RunOptions, run_case, run_cases};
 pub use shard::{
-    PlanEntry, SHARD_FILE, SHARD_FORMAT, Shard, ShardInfo, ShardSpecError, assign_shards,
-    case_cost, case_id, plan, plan_hash, run_shard,
+    MAX_SHARDS, PlanEntry, SHARD_FILE, SHARD_FORMAT, Shard, ShardInfo, ShardSpecError,
+    assign_shards, case_cost, case_id, plan, plan_hash, run_shard,
 };
 pub use slurm::{
     SlurmFiles, SlurmOptions, SlurmScripts, instructions as slurm_instructions, shell_quote,
@@ -67,7 +73,8 @@ pub use store::{
     CacheStats, RECORD_DIGEST_KEY, Store, StoreError, key_of, run_cached, write_atomic,
 };
 pub use summary::{StatusCounts, diagnostics, summary};
-pub use vtk::{VtkError, VtkFiles, export_vtk};
+pub use verify::{check_results, log_notes, verify_log_in_set, verify_output_set};
+pub use vtk::{VTK_SET_FILE, VtkError, VtkFiles, export_vtk};
 
 mod case;
 mod check;
@@ -77,11 +84,13 @@ mod error;
 mod experiment;
 mod export;
 mod integrity;
+mod lock;
 mod manifest;
 mod mcap_log;
 mod merge;
 mod outdir;
 mod output;
+mod outset;
 mod provenance;
 mod prune;
 mod record;
@@ -91,6 +100,7 @@ mod shard;
 mod slurm;
 mod store;
 mod summary;
+mod verify;
 mod vtk;
 
 /// A registry of the plugin crates the harness's tests depend on.

@@ -8,14 +8,21 @@
 //! directory given that has it. The orders `order_l2` / `order_linf` are recomputed over the
 //! merged records ([`crate::fill_orders`]), since a shard may hold part of a series.
 //!
+//! Every shard is checked before anything is merged: its set (`outputs.json`), its plan's
+//! values (shard numbers, the plan hash recomputed from the plan, its cases recomputed from
+//! the plan's costs), its log against its plan, and its plan and code version against the
+//! first shard's. The output is written by the writer of a single run ([`crate::OutputDir`]);
+//! a merge with missing cases (`--allow-missing`) is marked partial in its `outputs.json`.
+//!
 //! Entry point: [`merge_shards`].
 
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
 use crate::{
-    LoggedRun, PlanEntry, RunRecord, SHARD_FILE, SHARD_FORMAT, ShardInfo, decode_log,
-    decode_metadata, fill_orders,
+    LOCK_FILE, LoggedRun, MAX_SHARDS, OUTPUTS_FILE, Partial, PlanEntry, RunRecord, SHARD_FILE,
+    SHARD_FORMAT, SetInfo, Shard, ShardInfo, assign_shards, decode_log, decode_metadata,
+    fill_orders, plan_hash, verify_output_set,
 };
 
 /// Why shard outputs cannot be merged.
@@ -79,6 +86,8 @@ pub enum MergeError {
 pub struct MergeReport {
     /// Experiment name.
     pub experiment: String,
+    /// The code version of the shards' runs.
+    pub code_version: String,
     /// Cases of the plan.
     pub total: usize,
     /// Records written.
@@ -89,6 +98,8 @@ pub struct MergeReport {
     pub missing: Vec<PlanEntry>,
     /// The shards read, as `K/N` per directory.
     pub shards: Vec<(PathBuf, String)>,
+    /// What was noticed: a stale lock taken over, temporaries of killed shards removed.
+    pub warnings: Vec<String>,
 }
 
 /// One shard read back.
@@ -96,52 +107,80 @@ struct ShardOutput {
     dir: PathBuf,
     info: ShardInfo,
     runs: Vec<LoggedRun>,
-    code_version: String,
 }
 
-fn read_shard(dir: &Path) -> Result<ShardOutput, MergeError> {
-    let read = |path: PathBuf| -> Result<Vec<u8>, MergeError> {
-        std::fs::read(&path).map_err(|e| MergeError::Read {
-            message: if e.kind() == std::io::ErrorKind::NotFound {
-                "not found: is this a directory written by `run --shard`?".to_string()
-            } else {
-                e.to_string()
-            },
-            path,
-        })
+fn read_shard(dir: &Path, warnings: &mut Vec<String>) -> Result<ShardOutput, MergeError> {
+    let read_error = |path: &Path, message: String| MergeError::Read {
+        path: path.to_path_buf(),
+        message,
     };
-    let plan_file = dir.join(SHARD_FILE);
-    let info: ShardInfo =
-        serde_json::from_slice(&read(plan_file.clone())?).map_err(|e| MergeError::Read {
-            path: plan_file.clone(),
-            message: format!("not a shard plan: {e}"),
-        })?;
-    if info.format != SHARD_FORMAT {
-        return Err(MergeError::Read {
-            path: plan_file,
-            message: format!(
-                "plan format {} is not the supported {SHARD_FORMAT}",
-                info.format
-            ),
-        });
-    }
-    let log = dir.join("runs.mcap");
-    let bytes = read(log.clone())?;
-    let runs = decode_log(&bytes).map_err(|e| MergeError::Read {
-        path: log.clone(),
-        message: e.to_string(),
-    })?;
-    let code_version = decode_metadata(&bytes)
-        .map_err(|e| MergeError::Read {
-            path: log.clone(),
-            message: e.to_string(),
-        })?
-        .remove("source_hash")
-        .unwrap_or_default();
     let inconsistent = |message: String| MergeError::Inconsistent {
         dir: dir.to_path_buf(),
         message,
     };
+    let plan_file = dir.join(SHARD_FILE);
+    if !plan_file.is_file() {
+        return Err(read_error(
+            &plan_file,
+            "not found: is this a directory written by `run --shard`?".into(),
+        ));
+    }
+    // A shard still being written is not merged; one that was killed leaves temporaries.
+    if let Some((pid, host)) = live_holder(dir) {
+        return Err(inconsistent(format!(
+            "is still being written (pid {pid} on host `{host}` holds its lock {LOCK_FILE}); \
+             wait for that shard to finish"
+        )));
+    }
+    let removed = crate::clean_dead_temporaries(dir);
+    if removed > 0 {
+        warnings.push(format!(
+            "{}: removed {removed} temporary file(s) left by a shard that was killed",
+            dir.display()
+        ));
+    }
+    // The shard's files are one set: outputs.json lists them, shard.json among them.
+    let set = verify_output_set(dir).map_err(|e| inconsistent(e.to_string()))?;
+    let Some(set) = set.filter(|s| s.files.iter().any(|f| f.file == SHARD_FILE)) else {
+        return Err(inconsistent(format!(
+            "{OUTPUTS_FILE} does not list {SHARD_FILE}: the shard did not finish, or was not \
+             written by `run --shard` of this version; rerun the shard"
+        )));
+    };
+    let bytes = std::fs::read(&plan_file).map_err(|e| read_error(&plan_file, e.to_string()))?;
+    let info: ShardInfo = serde_json::from_slice(&bytes)
+        .map_err(|e| read_error(&plan_file, format!("not a shard plan: {e}")))?;
+    validate(&info).map_err(|m| read_error(&plan_file, m))?;
+    let log = dir.join("runs.mcap");
+    let bytes = std::fs::read(&log).map_err(|e| read_error(&log, e.to_string()))?;
+    let runs = decode_log(&bytes).map_err(|e| read_error(&log, e.to_string()))?;
+    let meta = decode_metadata(&bytes).map_err(|e| read_error(&log, e.to_string()))?;
+    let code_version = meta.get("source_hash").map_or("(none)", String::as_str);
+    for (what, found, expected) in [
+        ("code version", code_version, info.code_version.as_str()),
+        (
+            "code version",
+            set.source_hash.as_str(),
+            info.code_version.as_str(),
+        ),
+        (
+            "experiment",
+            set.experiment.as_str(),
+            info.experiment.as_str(),
+        ),
+        (
+            "manifest hash",
+            set.manifest_hash.as_str(),
+            info.manifest_hash().as_str(),
+        ),
+    ] {
+        if found != expected {
+            return Err(inconsistent(format!(
+                "its runs say {what} `{found}` but {SHARD_FILE} says `{expected}`: the \
+                 shard's files come from different runs; rerun the shard"
+            )));
+        }
+    }
     if runs.len() != info.cases.len() {
         return Err(inconsistent(format!(
             "runs.mcap has {} runs but {SHARD_FILE} lists {} cases",
@@ -150,12 +189,7 @@ fn read_shard(dir: &Path) -> Result<ShardOutput, MergeError> {
         )));
     }
     for (k, (&i, (record, _))) in info.cases.iter().zip(&runs).enumerate() {
-        let Some(entry) = info.plan.get(i) else {
-            return Err(inconsistent(format!(
-                "{SHARD_FILE} lists case {i}, beyond its plan of {}",
-                info.plan.len()
-            )));
-        };
+        let entry = &info.plan[i];
         if entry.case_id != record.case_id {
             return Err(inconsistent(format!(
                 "run {k} of runs.mcap is case {} but {SHARD_FILE} says {}",
@@ -167,26 +201,124 @@ fn read_shard(dir: &Path) -> Result<ShardOutput, MergeError> {
         dir: dir.to_path_buf(),
         info,
         runs,
-        code_version,
     })
 }
 
-/// Merges the shard directories `dirs` into `out/runs.csv`, `out/runs.parquet` and
-/// `out/runs.mcap`. Fails with [`MergeError::Missing`], writing nothing, if some case of the
-/// plan is in no shard, unless `allow_missing` is set: then the cases present are written
-/// and the report lists the missing ones.
+/// The pid and host of a live process holding `dir`'s lock, if any.
+fn live_holder(dir: &Path) -> Option<(u32, String)> {
+    let text = std::fs::read_to_string(dir.join(LOCK_FILE)).ok()?;
+    let field = |key: &str| {
+        text.lines()
+            .find_map(|l| l.strip_prefix(key))
+            .map(|v| v.trim().to_string())
+    };
+    let pid: u32 = field("pid=")?.parse().ok()?;
+    let host = field("host=").unwrap_or_default();
+    (host != crate::host_name() || crate::pid_alive(pid)).then_some((pid, host))
+}
+
+/// Checks the values of a shard plan read back: the format, `1 <= shard <= shards <=`
+/// [`MAX_SHARDS`], the plan hash recomputed from the plan, and the shard's cases recomputed
+/// from the plan's costs (so an edited or forged plan is refused, saying what differs).
+fn validate(info: &ShardInfo) -> Result<(), String> {
+    if info.format != SHARD_FORMAT {
+        return Err(format!(
+            "plan format {} is not the supported {SHARD_FORMAT}; rerun the shard with this \
+             version",
+            info.format
+        ));
+    }
+    Shard::new(info.shard.index, info.shard.count).map_err(|reason| {
+        format!(
+            "`shard` = {}, `shards` = {}: {reason}; expected 1 <= shard <= shards <= \
+             {MAX_SHARDS}",
+            info.shard.index, info.shard.count
+        )
+    })?;
+    let recomputed = plan_hash(&info.experiment, &info.plan);
+    if recomputed != info.plan_hash {
+        return Err(format!(
+            "`plan_hash` is {} but its plan hashes to {recomputed}: the file was edited; \
+             rerun the shard",
+            info.plan_hash
+        ));
+    }
+    if let Some(e) = info
+        .plan
+        .iter()
+        .find(|e| !(e.cost.is_finite() && e.cost > 0.0))
+    {
+        return Err(format!(
+            "case {} has cost {}; a plan's costs are positive",
+            e.case_id, e.cost
+        ));
+    }
+    let costs: Vec<f64> = info.plan.iter().map(|e| e.cost).collect();
+    let keys: Vec<String> = info
+        .plan
+        .iter()
+        .map(|e| format!("{} {}", e.case_id, e.label))
+        .collect();
+    let mine: Vec<usize> = assign_shards(&costs, &keys, info.shard.count)
+        .into_iter()
+        .enumerate()
+        .filter(|&(_, s)| s + 1 == info.shard.index)
+        .map(|(i, _)| i)
+        .collect();
+    if mine != info.cases {
+        return Err(format!(
+            "`cases` lists {} cases, but shard {} of its plan has {}: the file was edited; \
+             rerun the shard",
+            info.cases.len(),
+            info.shard,
+            mine.len()
+        ));
+    }
+    Ok(())
+}
+
+/// Whether `a` and `b` name the same directory (both existing).
+fn same_dir(a: &Path, b: &Path) -> bool {
+    match (std::fs::canonicalize(a), std::fs::canonicalize(b)) {
+        (Ok(a), Ok(b)) => a == b,
+        _ => false,
+    }
+}
+
+/// Merges the shard directories `dirs` into `out/runs.csv`, `out/runs.parquet`,
+/// `out/runs.mcap` and `out/outputs.json`. `out` may not be one of `dirs`, and is checked
+/// and locked before any shard is read. Each shard must be a whole set (its `outputs.json`)
+/// with a valid plan ([`SHARD_FILE`], its hash recomputed), of the same plan and code version
+/// as the first. Fails with [`MergeError::Missing`], writing nothing, if some case of the plan
+/// is in no shard, unless `allow_missing` is set: then the cases present are written, the set
+/// is marked partial in `outputs.json`, and the report lists the missing ones.
 pub fn merge_shards(
     dirs: &[PathBuf],
     out: &Path,
     allow_missing: bool,
 ) -> Result<MergeReport, MergeError> {
+    if dirs.is_empty() {
+        return Err(MergeError::NoShards);
+    }
+    let write_error = |message: String| MergeError::Write {
+        path: out.to_path_buf(),
+        message,
+    };
+    if let Some(d) = dirs.iter().find(|d| same_dir(d, out)) {
+        return Err(write_error(format!(
+            "is also given as the shard directory {}; the merge would overwrite that shard: \
+             give another output directory",
+            d.display()
+        )));
+    }
+    // The same writer as a single run: checked and locked first, outputs.json written last.
+    let dir = crate::OutputDir::open(out).map_err(|e| write_error(e.to_string()))?;
+    let mut warnings = dir.warnings.clone();
     let shards: Vec<ShardOutput> = dirs
         .iter()
-        .map(|d| read_shard(d))
+        .map(|d| read_shard(d, &mut warnings))
         .collect::<Result<_, _>>()?;
-    let Some(first) = shards.first() else {
-        return Err(MergeError::NoShards);
-    };
+    let first = &shards[0];
     for s in &shards[1..] {
         if s.info.plan_hash != first.info.plan_hash || s.info.experiment != first.info.experiment {
             return Err(MergeError::OtherPlan {
@@ -202,10 +334,23 @@ pub fn merge_shards(
                 ),
             });
         }
+        if s.info.code_version != first.info.code_version {
+            return Err(MergeError::OtherPlan {
+                dir: s.dir.clone(),
+                message: format!(
+                    "a shard of code version `{}`, but {} is of code version `{}`; rerun \
+                     the shards of one version",
+                    s.info.code_version,
+                    first.dir.display(),
+                    first.info.code_version
+                ),
+            });
+        }
     }
     let plan = first.info.plan.clone();
-    let code_version = first.code_version.clone();
+    let code_version = first.info.code_version.clone();
     let experiment = first.info.experiment.clone();
+    let hash = first.info.manifest_hash();
     let report_shards = shards
         .iter()
         .map(|s| (s.dir.clone(), s.info.shard.to_string()))
@@ -237,21 +382,26 @@ pub fn merge_shards(
     let (mut records, fields): (Vec<RunRecord>, Vec<_>) = by_index.into_values().unzip();
     fill_orders(&mut records);
     let runs: Vec<LoggedRun> = records.into_iter().zip(fields).collect();
-    // The same writer as a single run: a locked directory, outputs.json written last.
-    let write_error = |message: String| MergeError::Write {
-        path: out.to_path_buf(),
-        message,
+    let info = SetInfo {
+        experiment: &experiment,
+        code_version: &code_version,
+        manifest_hash: hash,
+        partial: (!missing.is_empty()).then_some(Partial {
+            missing: missing.len(),
+            total: plan.len(),
+        }),
     };
-    let dir = crate::OutputDir::open(out).map_err(|e| write_error(e.to_string()))?;
-    dir.write_set(&runs, &code_version, &experiment)
+    dir.write_set(&runs, &info, &[])
         .map_err(|e| write_error(e.to_string()))?;
     Ok(MergeReport {
         experiment,
+        code_version,
         total: plan.len(),
         merged: runs.len(),
         duplicates,
         missing,
         shards: report_shards,
+        warnings,
     })
 }
 

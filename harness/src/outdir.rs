@@ -1,38 +1,41 @@
-//! The output directory of an experiment as one unit: its lock, and the set
-//! `runs.csv` + `runs.parquet` + `runs.mcap` + `outputs.json`.
+//! The output directory of a command as one unit: its lock, a staging directory, and the set
+//! of files it writes, listed last in a set manifest. Every command that writes a set uses
+//! it: `run` and `run --shard` (`runs.csv` + `runs.parquet` + `runs.mcap` [+ `shard.json`],
+//! listed in `outputs.json`), `merge` (the same), `export-vtk` (the `.vtp` pieces and
+//! `runs.pvd`, listed in `vtk-outputs.json`) and `report` (the tables, figures and
+//! `REPRODUCTION.md`, listed in `report-outputs.json`).
 //!
 //! Entry points: [`OutputDir::open`] (check or create the directory and lock it, before any
-//! case is computed), [`OutputDir::write_set`] (the three files, then `outputs.json`), and
-//! [`verify_output_set`] (what readers call).
+//! work), [`OutputDir::stage`] and [`OutputDir::commit`] (write the files under a staging
+//! directory, then put them in place, the set manifest last), [`OutputDir::write_set`] (a run
+//! set) and [`write_tree`] (any command that writes a tree of files into a directory).
+//! Readers check a set with [`crate::verify_output_set`].
 //!
 //! # note
-//! - **Lock.** `DIR/.bcbench.lock` holds the pid and host of the run that owns the directory.
-//!   It is created atomically (a hard link of a complete temporary file, so nobody ever reads
-//!   a half-written lock). A second run on the same directory is refused with the holder's
-//!   pid and host; a lock whose pid is dead on this host is stale and taken over with a
-//!   warning. The lock is removed when the [`OutputDir`] is dropped, on success and on error,
-//!   and on Ctrl-C (SIGINT) or SIGTERM, which then end the process with status 130 or 143; a
-//!   run killed with SIGKILL leaves a stale lock that the next run takes over.
-//! - **One unit.** The three files are first written complete under `DIR/.staging.<pid>/`,
-//!   then the old `outputs.json` is removed, the files are renamed into place, and a new
-//!   `outputs.json` with each file's SHA-256, size and row count, the experiment name and the
-//!   manifest hash is written last. A reader that finds no `outputs.json` beside the files, or
-//!   a file that does not match it, knows the set is incomplete or mixed and says so.
+//! - **Lock.** See [`crate::DirLock`]: one writer per directory; a stale lock is taken over.
+//! - **One unit.** The files are first written complete under `DIR/.staging.<pid>/`. Then
+//!   the old set manifest is removed, and the old index files (the set's entry point, such as
+//!   `runs.pvd` or `REPRODUCTION.md`), so that nothing points at a mix of old and new files;
+//!   the files are renamed into place, the index last; files of the old set that the new one
+//!   does not have are removed (no stale `.vtp`); and the new set manifest, with each file's
+//!   SHA-256 and size, is written last. A reader that finds no set manifest beside the files,
+//!   or a file that does not match it, knows the set is incomplete or mixed and says so.
 //! - **Temporaries.** At [`OutputDir::open`], temporaries and staging directories left in
-//!   `DIR` by dead processes are removed.
-//! - **Fault injection.** For the fault tests only: the environment variable
-//!   `BCBENCH_FAULT_AT` set to `staged` or `renamed` ends the process at once (like `kill -9`) at that
-//!   point of [`OutputDir::write_set`].
+//!   `DIR` by dead processes are removed; a failed write removes its own staging directory.
+//! - **Fault injection.** For the fault tests only. `BCBENCH_FAULT_AT` set to `staged` or
+//!   `renamed` ends the process at once (like `kill -9`) at that point of
+//!   [`OutputDir::commit`] (every file staged; the first file renamed into place).
+//!   `BCBENCH_FAULT_ENOSPC_AFTER=N` makes the writer fail as a full disk does (`No space left
+//!   on device`) once the files it has committed in this process pass N bytes.
 
-use std::path::{Path, PathBuf};
+use std::path::{Component, Path, PathBuf};
+use std::sync::atomic::{AtomicU64, Ordering};
 
 use serde::{Deserialize, Serialize};
 
-use crate::{LoggedRun, RunRecord};
+use crate::{DirLock, FileSet, LoggedRun, OutputEntry, OutputSet, RunRecord, SetInfo};
 
-/// Name of the lock file in an output directory.
-pub const LOCK_FILE: &str = ".bcbench.lock";
-/// Name of the manifest of outputs, written last.
+/// Name of the set manifest of a run set (`run`, `run --shard`, `merge`), written last.
 pub const OUTPUTS_FILE: &str = "outputs.json";
 /// The run files of an output set, in the order they are listed in `outputs.json`.
 pub const RUN_FILES: [&str; 3] = ["runs.csv", "runs.parquet", "runs.mcap"];
@@ -40,6 +43,12 @@ pub const RUN_FILES: [&str; 3] = ["runs.csv", "runs.parquet", "runs.mcap"];
 pub const EXPERIMENT_KEY: &str = "experiment";
 /// Metadata key of the manifest hash in `runs.mcap`.
 pub const MANIFEST_HASH_KEY: &str = "manifest_hash";
+/// Name of the set manifest of a report directory (`report`), written last.
+pub const REPORT_SET_FILE: &str = "report-outputs.json";
+/// The entry point of a report directory, put in place last.
+pub const REPORT_INDEX: &str = "REPRODUCTION.md";
+/// Environment variable of the simulated full disk (see the module note).
+pub const FAULT_ENOSPC_ENV: &str = "BCBENCH_FAULT_ENOSPC_AFTER";
 
 /// The output directory cannot be used, or an output set read back is not one unit.
 #[derive(Debug, thiserror::Error)]
@@ -55,11 +64,11 @@ pub enum OutDirError {
         /// What is there instead.
         what: String,
     },
-    /// Another run holds the directory's lock.
+    /// Another process holds the directory's lock.
     #[error(
         "output directory {} is in use by another run (pid {pid} on host `{host}`, lock file \
-         {}); wait for it to finish, or give another --out. If that run is gone (another \
-         host cannot be checked), delete the lock file",
+         {}); wait for it to finish, or give another output directory. If that run is gone \
+         (another host cannot be checked), delete the lock file",
         dir.display(),
         lock.display()
     )]
@@ -72,6 +81,14 @@ pub enum OutDirError {
         pid: u32,
         /// The holder's host.
         host: String,
+    },
+    /// The lock file is not one bcbench wrote, or not yet.
+    #[error("lock file {}: {message}", lock.display())]
+    LockUnreadable {
+        /// The lock file.
+        lock: PathBuf,
+        /// What is there and what to do.
+        message: String,
     },
     /// A file-system operation failed.
     #[error("{}: {source}", path.display())]
@@ -99,126 +116,66 @@ pub enum OutDirError {
     },
 }
 
-fn io(path: &Path) -> impl FnOnce(std::io::Error) -> OutDirError + '_ {
-    move |source| OutDirError::Io {
+/// An [`OutDirError::Write`] of `path`.
+fn write_error(path: &Path) -> impl FnOnce(std::io::Error) -> OutDirError + '_ {
+    move |e| OutDirError::Write {
         path: path.to_path_buf(),
-        source,
+        message: e.to_string(),
     }
 }
 
-/// One file of an output set, as `outputs.json` lists it.
-#[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
-pub struct OutputEntry {
-    /// File name in the directory.
-    pub file: String,
-    /// SHA-256 of its bytes (hex).
-    pub sha256: String,
-    /// Size in bytes.
-    pub bytes: u64,
-    /// Rows (runs) it holds.
-    pub rows: usize,
-}
+/// Bytes committed by this process, for [`FAULT_ENOSPC_ENV`].
+static COMMITTED: AtomicU64 = AtomicU64::new(0);
 
-/// `outputs.json`: what one run wrote, written after its files.
-#[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
-pub struct OutputSet {
-    /// The experiment's name.
-    pub experiment: String,
-    /// SHA-256 of the experiment's case ids in order ([`manifest_hash`]).
-    pub manifest_hash: String,
-    /// The code version that wrote the set.
-    pub source_hash: String,
-    /// The files, in [`RUN_FILES`] order.
-    pub files: Vec<OutputEntry>,
-}
-
-/// The hash of an experiment's content: SHA-256 of its case ids (each a digest of a case's
-/// canonical inputs), in case order. Comments, formatting, names and labels do not change it.
-pub fn manifest_hash(records: &[RunRecord]) -> String {
-    let ids: Vec<&str> = records.iter().map(|r| r.case_id.as_str()).collect();
-    crate::sha256_hex(ids.join("\n").as_bytes())
-}
-
-/// This machine's host name (empty if unknown).
-pub fn host_name() -> String {
-    std::fs::read_to_string("/proc/sys/kernel/hostname")
+/// Counts `bytes` more for `path` against the simulated disk of [`FAULT_ENOSPC_ENV`].
+fn charge(path: &Path, bytes: u64) -> Result<(), OutDirError> {
+    let Some(budget) = std::env::var(FAULT_ENOSPC_ENV)
         .ok()
-        .or_else(|| std::env::var("HOSTNAME").ok())
-        .or_else(|| {
-            std::process::Command::new("hostname")
-                .output()
-                .ok()
-                .and_then(|o| String::from_utf8(o.stdout).ok())
-        })
-        .map(|h| h.trim().to_string())
-        .unwrap_or_default()
-}
-
-/// Whether process `pid` is alive on this host (when unsure: alive).
-pub fn pid_alive(pid: u32) -> bool {
-    if pid == std::process::id() {
-        return true;
-    }
-    if Path::new("/proc/self").exists() {
-        return Path::new(&format!("/proc/{pid}")).exists();
-    }
-    std::process::Command::new("kill")
-        .args(["-0", &pid.to_string()])
-        .stderr(std::process::Stdio::null())
-        .status()
-        .map_or(true, |s| s.success())
-}
-
-/// The pid in a temporary's name: `.NAME.PID.N.tmp`, `.NAME.PID.tmp` or `.staging.PID`.
-fn temporary_pid(name: &str) -> Option<u32> {
-    if let Some(pid) = name.strip_prefix(".staging.") {
-        return pid.parse().ok();
-    }
-    let stem = name.strip_prefix('.')?.strip_suffix(".tmp")?;
-    let parts: Vec<&str> = stem.rsplitn(3, '.').collect();
-    // parts = [N, PID, NAME] or [PID, NAME, ...]
-    match parts.as_slice() {
-        [n, pid, _] if n.parse::<u64>().is_ok() && pid.parse::<u32>().is_ok() => pid.parse().ok(),
-        [pid, ..] => pid.parse().ok(),
-        [] => None,
-    }
-}
-
-/// The locks this process holds (path, content), released on SIGINT and SIGTERM.
-static HELD: std::sync::Mutex<Vec<(PathBuf, String)>> = std::sync::Mutex::new(Vec::new());
-
-/// Removes the locks in [`HELD`] that are still this process's.
-fn release_held() {
-    if let Ok(held) = HELD.lock() {
-        for (lock, token) in held.iter() {
-            if std::fs::read_to_string(lock).is_ok_and(|t| &t == token) {
-                let _ = std::fs::remove_file(lock);
-            }
-        }
-    }
-}
-
-/// Starts, once, a thread that on SIGINT or SIGTERM releases the held locks and ends the
-/// process with the conventional status (128 + signal).
-fn watch_signals() {
-    #[cfg(unix)]
-    {
-        static ONCE: std::sync::Once = std::sync::Once::new();
-        ONCE.call_once(|| {
-            use signal_hook::consts::{SIGINT, SIGTERM};
-            let Ok(mut signals) = signal_hook::iterator::Signals::new([SIGINT, SIGTERM]) else {
-                return;
-            };
-            let _ = std::thread::Builder::new()
-                .name("bcbench-signals".into())
-                .spawn(move || {
-                    if let Some(signal) = signals.forever().next() {
-                        release_held();
-                        eprintln!("interrupted: the output directory's lock is released");
-                        std::process::exit(128 + signal);
-                    }
-                });
+        .and_then(|v| v.trim().parse::<u64>().ok())
+    else {
+        return Ok(());
+    };
+    let used = COMMITTED.fetch_add(bytes, Ordering::Relaxed) + bytes;
+    if used > budget {
+        return Err(OutDirError::Write {
+            path: path.to_path_buf(),
+            message: format!(
+                "No space left on device (os error 28; simulated by {FAULT_ENOSPC_ENV}={budget})"
+            ),
         });
+    }
+    Ok(())
+}
+
+fn fault_point(stage: &str) {
+    if std::env::var("BCBENCH_FAULT_AT").is_ok_and(|s| s == stage) {
+        // Like `kill -9`: no destructor runs, so the lock and the temporaries stay.
+        std::process::exit(137);
+    }
+}
+
+fn sync_dir(dir: &Path) {
+    if let Ok(d) = std::fs::File::open(dir) {
+        let _ = d.sync_all();
+    }
+}
+
+/// A staging directory, removed when dropped (whether or not its files were committed).
+#[derive(Debug)]
+pub struct Staging {
+    path: PathBuf,
+}
+
+impl Staging {
+    /// Where to write the files of the set.
+    pub fn path(&self) -> &Path {
+        &self.path
+    }
+}
+
+impl Drop for Staging {
+    fn drop(&mut self) {
+        let _ = std::fs::remove_dir_all(&self.path);
     }
 }
 
@@ -226,8 +183,7 @@ fn watch_signals() {
 #[derive(Debug)]
 pub struct OutputDir {
     dir: PathBuf,
-    lock: PathBuf,
-    token: String,
+    _lock: DirLock,
     /// What was noticed while opening it: a stale lock taken over, temporaries removed.
     pub warnings: Vec<String>,
 }
@@ -252,60 +208,18 @@ impl OutputDir {
                 source,
             },
         })?;
-        let lock = dir.join(LOCK_FILE);
-        let pid = std::process::id();
-        let host = host_name();
-        let token = format!("pid={pid}\nhost={host}\n");
-        let mut warnings = Vec::new();
-        for _attempt in 0..3 {
-            match create_exclusive(dir, &lock, &token) {
-                Ok(()) => {
-                    watch_signals();
-                    if let Ok(mut held) = HELD.lock() {
-                        held.push((lock.clone(), token.clone()));
-                    }
-                    let mut out = Self {
-                        dir: dir.to_path_buf(),
-                        lock,
-                        token,
-                        warnings,
-                    };
-                    out.clean_temporaries();
-                    return Ok(out);
-                }
-                Err(e) if e.kind() == std::io::ErrorKind::AlreadyExists => {
-                    let text = std::fs::read_to_string(&lock).unwrap_or_default();
-                    let (held_pid, held_host) = parse_lock(&text);
-                    let stale = match held_pid {
-                        Some(p) => held_host == host && !pid_alive(p),
-                        // Unreadable content: written by something else; judge by age.
-                        None => lock_age_s(&lock) > 60.0,
-                    };
-                    if !stale {
-                        return Err(OutDirError::Locked {
-                            dir: dir.to_path_buf(),
-                            lock,
-                            pid: held_pid.unwrap_or(0),
-                            host: held_host,
-                        });
-                    }
-                    warnings.push(format!(
-                        "{}: stale lock of pid {} on host `{held_host}` (not running) taken over",
-                        lock.display(),
-                        held_pid.map_or_else(|| "?".into(), |p| p.to_string())
-                    ));
-                    match std::fs::remove_file(&lock) {
-                        Ok(()) => {}
-                        Err(e) if e.kind() == std::io::ErrorKind::NotFound => {}
-                        Err(source) => return Err(OutDirError::Io { path: lock, source }),
-                    }
-                }
-                Err(source) => return Err(OutDirError::Io { path: lock, source }),
-            }
+        let (lock, mut warnings) = DirLock::acquire(dir)?;
+        let removed = crate::clean_dead_temporaries(dir);
+        if removed > 0 {
+            warnings.push(format!(
+                "{}: removed {removed} temporary file(s) left by a run that was killed",
+                dir.display()
+            ));
         }
-        Err(OutDirError::Io {
-            path: lock,
-            source: std::io::Error::other("the lock keeps changing hands; try again"),
+        Ok(Self {
+            dir: dir.to_path_buf(),
+            _lock: lock,
+            warnings,
         })
     }
 
@@ -314,116 +228,217 @@ impl OutputDir {
         &self.dir
     }
 
-    fn clean_temporaries(&mut self) {
-        let me = std::process::id();
-        let Ok(entries) = std::fs::read_dir(&self.dir) else {
-            return;
-        };
-        let mut removed = 0;
-        for entry in entries.flatten() {
-            let name = entry.file_name().to_string_lossy().into_owned();
-            let Some(pid) = temporary_pid(&name) else {
-                continue;
-            };
-            if pid == me || pid_alive(pid) {
-                continue;
-            }
-            let path = entry.path();
-            let ok = if path.is_dir() {
-                std::fs::remove_dir_all(&path).is_ok()
-            } else {
-                std::fs::remove_file(&path).is_ok()
-            };
-            removed += usize::from(ok);
-        }
-        if removed > 0 {
-            self.warnings.push(format!(
-                "{}: removed {removed} temporary file(s) left by a run that was killed",
-                self.dir.display()
-            ));
-        }
+    /// A fresh, empty staging directory `DIR/.staging.<pid>`.
+    pub fn stage(&self) -> Result<Staging, OutDirError> {
+        let path = self.dir.join(format!(".staging.{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&path);
+        std::fs::create_dir(&path).map_err(write_error(&path))?;
+        Ok(Staging { path })
     }
 
-    /// Writes `runs` as `runs.csv`, `runs.parquet` and `runs.mcap` (with the experiment name
-    /// and manifest hash in its metadata), then `outputs.json` (see the module note).
-    pub fn write_set(
+    /// Puts the files under `staging` in place as one set (see the module note): the files,
+    /// the `index` files last (in that order), then the set manifest `manifest` made by
+    /// `make` from the entries of the files. Files of the old set (from the old manifest)
+    /// that the new one lacks, and top-level files for which `stale` holds, are removed.
+    pub fn commit<T: Serialize>(
         &self,
-        runs: &[LoggedRun],
-        code_version: &str,
-        experiment: &str,
-    ) -> Result<OutputSet, OutDirError> {
-        let staging = self.dir.join(format!(".staging.{}", std::process::id()));
-        let _ = std::fs::remove_dir_all(&staging);
-        let records: Vec<RunRecord> = runs.iter().map(|r| r.0.clone()).collect();
-        let hash = manifest_hash(&records);
-        let inconsistent = |path: &Path, message: String| OutDirError::Write {
-            path: path.to_path_buf(),
-            message,
-        };
-        crate::write_runs(&staging, &records).map_err(|e| inconsistent(&staging, e.to_string()))?;
-        let mut meta = std::collections::BTreeMap::new();
-        meta.insert(EXPERIMENT_KEY.to_string(), experiment.to_string());
-        meta.insert(MANIFEST_HASH_KEY.to_string(), hash.clone());
-        let log = staging.join("runs.mcap");
-        let bytes = crate::encode_log_with(runs, code_version, &meta)
-            .map_err(|e| inconsistent(&log, e.to_string()))?;
-        crate::write_atomic(&log, &bytes).map_err(io(&log))?;
-        let mut files = Vec::new();
-        for name in RUN_FILES {
-            let path = staging.join(name);
-            let bytes = std::fs::read(&path).map_err(io(&path))?;
-            files.push(OutputEntry {
-                file: name.to_string(),
+        staging: Staging,
+        manifest: &str,
+        index: &[&str],
+        stale: &dyn Fn(&str) -> bool,
+        make: impl FnOnce(Vec<OutputEntry>) -> T,
+    ) -> Result<T, OutDirError> {
+        let mut names = Vec::new();
+        list_files(staging.path(), "", &mut names)?;
+        names.sort();
+        names.retain(|n| !index.contains(&n.as_str()));
+        names.extend(
+            index
+                .iter()
+                .filter(|i| staging.path().join(i).is_file())
+                .map(|i| i.to_string()),
+        );
+        let mut entries = Vec::with_capacity(names.len());
+        for name in &names {
+            let path = staging.path().join(name);
+            let bytes = std::fs::read(&path).map_err(write_error(&path))?;
+            charge(&self.dir.join(name), bytes.len() as u64)?;
+            entries.push(OutputEntry {
+                file: name.clone(),
                 sha256: crate::sha256_hex(&bytes),
                 bytes: bytes.len() as u64,
-                rows: records.len(),
+                rows: 0,
             });
         }
-        let set = OutputSet {
-            experiment: experiment.to_string(),
-            manifest_hash: hash,
-            source_hash: code_version.to_string(),
-            files,
-        };
+        let set = make(entries);
+        let target = self.dir.join(manifest);
+        let json = serde_json::to_vec_pretty(&set).map_err(|e| OutDirError::Write {
+            path: target.clone(),
+            message: e.to_string(),
+        })?;
+        charge(&target, json.len() as u64)?;
+        let old = old_files(&target);
         fault_point("staged");
-        let outputs = self.dir.join(OUTPUTS_FILE);
-        match std::fs::remove_file(&outputs) {
-            Ok(()) => {}
-            Err(e) if e.kind() == std::io::ErrorKind::NotFound => {}
-            Err(source) => {
-                return Err(OutDirError::Io {
-                    path: outputs,
-                    source,
-                });
+        // Nothing may point at a mix: the old manifest and the old index files go first.
+        for name in std::iter::once(manifest).chain(index.iter().copied()) {
+            let path = self.dir.join(name);
+            match std::fs::remove_file(&path) {
+                Ok(()) => {}
+                Err(e) if e.kind() == std::io::ErrorKind::NotFound => {}
+                Err(e) => return Err(write_error(&path)(e)),
             }
         }
         sync_dir(&self.dir);
-        for (i, name) in RUN_FILES.iter().enumerate() {
-            let target = self.dir.join(name);
-            std::fs::rename(staging.join(name), &target).map_err(io(&target))?;
+        for (i, name) in names.iter().enumerate() {
+            let to = self.dir.join(name);
+            if let Some(parent) = to.parent() {
+                std::fs::create_dir_all(parent).map_err(write_error(parent))?;
+            }
+            std::fs::rename(staging.path().join(name), &to).map_err(write_error(&to))?;
             if i == 0 {
                 fault_point("renamed");
             }
         }
-        let json =
-            serde_json::to_vec_pretty(&set).map_err(|e| inconsistent(&outputs, e.to_string()))?;
-        crate::write_atomic(&outputs, &json).map_err(io(&outputs))?;
+        let mut gone: Vec<String> = old.into_iter().filter(|o| !names.contains(o)).collect();
+        if let Ok(entries) = std::fs::read_dir(&self.dir) {
+            gone.extend(
+                entries
+                    .flatten()
+                    .map(|e| e.file_name().to_string_lossy().into_owned())
+                    .filter(|n| stale(n) && !names.contains(n)),
+            );
+        }
+        for name in gone {
+            let path = self.dir.join(&name);
+            if std::fs::symlink_metadata(&path).is_ok_and(|m| m.is_file()) {
+                let _ = std::fs::remove_file(&path);
+            }
+        }
+        crate::write_atomic(&target, &json).map_err(write_error(&target))?;
         sync_dir(&self.dir);
-        let _ = std::fs::remove_dir_all(&staging);
+        drop(staging);
         Ok(set)
+    }
+
+    /// Writes `runs` as `runs.csv`, `runs.parquet` and `runs.mcap` (with the experiment name
+    /// and manifest hash in its metadata), and each of `extra` (name, bytes), then
+    /// `outputs.json` (see the module note).
+    pub fn write_set(
+        &self,
+        runs: &[LoggedRun],
+        info: &SetInfo<'_>,
+        extra: &[(&str, Vec<u8>)],
+    ) -> Result<OutputSet, OutDirError> {
+        let staging = self.stage()?;
+        let records: Vec<RunRecord> = runs.iter().map(|r| r.0.clone()).collect();
+        crate::write_runs(staging.path(), &records).map_err(|e| OutDirError::Write {
+            path: self.dir.join("runs.*"),
+            message: e.to_string(),
+        })?;
+        let mut meta = std::collections::BTreeMap::new();
+        meta.insert(EXPERIMENT_KEY.to_string(), info.experiment.to_string());
+        meta.insert(MANIFEST_HASH_KEY.to_string(), info.manifest_hash.clone());
+        let log = staging.path().join("runs.mcap");
+        let bytes = crate::encode_log_with(runs, info.code_version, &meta).map_err(|e| {
+            OutDirError::Write {
+                path: self.dir.join("runs.mcap"),
+                message: e.to_string(),
+            }
+        })?;
+        // Errors name the file the set would hold, not its staged copy.
+        let in_place = |name: &str| self.dir.join(name);
+        crate::write_atomic(&log, &bytes).map_err(write_error(&in_place("runs.mcap")))?;
+        for (name, bytes) in extra {
+            let path = staging.path().join(name);
+            crate::write_atomic(&path, bytes).map_err(write_error(&in_place(name)))?;
+        }
+        let order = |file: &str| RUN_FILES.iter().position(|f| *f == file).unwrap_or(3);
+        self.commit(staging, OUTPUTS_FILE, &[], &|_| false, |mut files| {
+            files.sort_by_key(|f| order(&f.file));
+            for f in &mut files {
+                if RUN_FILES.contains(&f.file.as_str()) {
+                    f.rows = records.len();
+                }
+            }
+            OutputSet {
+                experiment: info.experiment.to_string(),
+                manifest_hash: info.manifest_hash.clone(),
+                source_hash: info.code_version.to_string(),
+                partial: info.partial,
+                files,
+            }
+        })
     }
 }
 
-impl Drop for OutputDir {
-    fn drop(&mut self) {
-        if let Ok(mut held) = HELD.lock() {
-            held.retain(|(lock, _)| lock != &self.lock);
-        }
-        // Only our own lock: never one a later run took over.
-        if std::fs::read_to_string(&self.lock).is_ok_and(|t| t == self.token) {
-            let _ = std::fs::remove_file(&self.lock);
+/// Writes the tree of files that `build` writes into the directory it is given as one set of
+/// `dir` (see the module note), listed in the [`FileSet`] `manifest` of kind `kind`. `dir` is
+/// checked, created and locked before `build` runs; `index` are the set's entry points, put
+/// in place last. Returns what `build` returned.
+pub fn write_tree<T, E: From<OutDirError>>(
+    dir: &Path,
+    manifest: &str,
+    kind: &str,
+    code_version: &str,
+    index: &[&str],
+    build: impl FnOnce(&Path) -> Result<T, E>,
+) -> Result<T, E> {
+    let out = OutputDir::open(dir)?;
+    for w in &out.warnings {
+        eprintln!("warning: {w}");
+    }
+    let staging = out.stage()?;
+    let value = build(staging.path())?;
+    out.commit(staging, manifest, index, &|_| false, |files| FileSet {
+        kind: kind.to_string(),
+        source_hash: code_version.to_string(),
+        files,
+    })?;
+    Ok(value)
+}
+
+/// The relative paths of the regular files under `dir` (recursively), with `/` between
+/// components, prefixed by `prefix`.
+fn list_files(dir: &Path, prefix: &str, out: &mut Vec<String>) -> Result<(), OutDirError> {
+    let entries = std::fs::read_dir(dir).map_err(write_error(dir))?;
+    for entry in entries {
+        let entry = entry.map_err(write_error(dir))?;
+        let name = format!("{prefix}{}", entry.file_name().to_string_lossy());
+        let kind = entry.file_type().map_err(write_error(&entry.path()))?;
+        if kind.is_dir() {
+            list_files(&entry.path(), &format!("{name}/"), out)?;
+        } else if kind.is_file() {
+            out.push(name);
         }
     }
+    Ok(())
+}
+
+/// Whether `name` is a plain relative path inside a directory (no `..`, no root).
+pub(crate) fn is_inside(name: &str) -> bool {
+    !name.is_empty()
+        && Path::new(name)
+            .components()
+            .all(|c| matches!(c, Component::Normal(_)))
+}
+
+/// The files listed by the set manifest at `path`, if it parses (any set kind).
+fn old_files(path: &Path) -> Vec<String> {
+    #[derive(Deserialize)]
+    struct Listing {
+        files: Vec<OutputEntry>,
+    }
+    std::fs::read(path)
+        .ok()
+        .and_then(|b| serde_json::from_slice::<Listing>(&b).ok())
+        .map(|l| {
+            l.files
+                .into_iter()
+                .map(|f| f.file)
+                .filter(|f| is_inside(f))
+                .collect()
+        })
+        .unwrap_or_default()
 }
 
 /// Why `dir` cannot be an output directory: it, or one of its ancestors, is not a directory.
@@ -437,167 +452,10 @@ fn not_a_directory(dir: &Path) -> Option<String> {
         .map(|a| format!("its parent {} is a file, not a directory", a.display()))
 }
 
-/// Creates `lock` with `content`, failing with `AlreadyExists` if it exists. The content is
-/// written to a temporary first and hard-linked into place, so the lock is never seen empty.
-fn create_exclusive(dir: &Path, lock: &Path, content: &str) -> std::io::Result<()> {
-    use std::io::Write as _;
-    let tmp = dir.join(format!(".bcbench.lock.{}.tmp", std::process::id()));
-    let mut file = std::fs::File::create(&tmp)?;
-    file.write_all(content.as_bytes())?;
-    file.sync_all()?;
-    drop(file);
-    let linked = std::fs::hard_link(&tmp, lock);
-    let _ = std::fs::remove_file(&tmp);
-    match linked {
-        Err(e) if e.kind() != std::io::ErrorKind::AlreadyExists => {
-            // A file system without hard links: exclusive creation, then the content.
-            let mut file = std::fs::OpenOptions::new()
-                .write(true)
-                .create_new(true)
-                .open(lock)?;
-            file.write_all(content.as_bytes())?;
-            file.sync_all()
-        }
-        other => other,
-    }
-}
-
-fn parse_lock(text: &str) -> (Option<u32>, String) {
-    let mut pid = None;
-    let mut host = String::new();
-    for line in text.lines() {
-        if let Some(v) = line.strip_prefix("pid=") {
-            pid = v.trim().parse().ok();
-        } else if let Some(v) = line.strip_prefix("host=") {
-            host = v.trim().to_string();
-        }
-    }
-    (pid, host)
-}
-
-fn lock_age_s(lock: &Path) -> f64 {
-    std::fs::metadata(lock)
-        .and_then(|m| m.modified())
-        .ok()
-        .and_then(|t| t.elapsed().ok())
-        .map_or(0.0, |d| d.as_secs_f64())
-}
-
-fn sync_dir(dir: &Path) {
-    if let Ok(d) = std::fs::File::open(dir) {
-        let _ = d.sync_all();
-    }
-}
-
-fn fault_point(stage: &str) {
-    if std::env::var("BCBENCH_FAULT_AT").is_ok_and(|s| s == stage) {
-        // Like `kill -9`: no destructor runs, so the lock and the temporaries stay.
-        std::process::exit(137);
-    }
-}
-
-/// Reads `dir/outputs.json` and checks every file it lists against its size and SHA-256.
-/// `Ok(None)` if the directory holds none of the run files (nothing was written there).
-/// A set without `outputs.json`, or with a file that does not match it, is an error naming
-/// the file and saying what to do.
-pub fn verify_output_set(dir: &Path) -> Result<Option<OutputSet>, OutDirError> {
-    let outputs = dir.join(OUTPUTS_FILE);
-    let text = match std::fs::read(&outputs) {
-        Ok(t) => t,
-        Err(e) if e.kind() == std::io::ErrorKind::NotFound => {
-            let present: Vec<&str> = RUN_FILES
-                .into_iter()
-                .filter(|f| dir.join(f).exists())
-                .collect();
-            if present.is_empty() {
-                return Ok(None);
-            }
-            return Err(OutDirError::Inconsistent {
-                path: outputs,
-                message: format!(
-                    "missing beside {}: the run that wrote them did not finish (or predates \
-                     outputs.json), so they may be incomplete or from different runs; rerun \
-                     the experiment",
-                    present.join(", ")
-                ),
-            });
-        }
-        Err(source) => {
-            return Err(OutDirError::Io {
-                path: outputs,
-                source,
-            });
-        }
-    };
-    let set: OutputSet = serde_json::from_slice(&text).map_err(|e| OutDirError::Inconsistent {
-        path: outputs.clone(),
-        message: format!("not a valid outputs.json: {e}"),
-    })?;
-    for entry in &set.files {
-        if !RUN_FILES.contains(&entry.file.as_str()) {
-            return Err(OutDirError::Inconsistent {
-                path: outputs.clone(),
-                message: format!(
-                    "lists `{}`, expected only {}",
-                    entry.file,
-                    RUN_FILES.join(", ")
-                ),
-            });
-        }
-        let path = dir.join(&entry.file);
-        let bytes = match std::fs::read(&path) {
-            Ok(b) => b,
-            Err(e) if e.kind() == std::io::ErrorKind::NotFound => {
-                return Err(OutDirError::Inconsistent {
-                    path,
-                    message: "listed in outputs.json but missing; rerun the experiment".into(),
-                });
-            }
-            Err(source) => return Err(OutDirError::Io { path, source }),
-        };
-        let sha = crate::sha256_hex(&bytes);
-        if bytes.len() as u64 != entry.bytes || sha != entry.sha256 {
-            return Err(OutDirError::Inconsistent {
-                path,
-                message: format!(
-                    "does not match outputs.json ({} bytes, SHA-256 {}; outputs.json says {} \
-                     bytes, {}): the files are from different runs or were changed; rerun the \
-                     experiment",
-                    bytes.len(),
-                    &sha[..16],
-                    entry.bytes,
-                    entry.sha256.get(..16).unwrap_or(&entry.sha256)
-                ),
-            });
-        }
-    }
-    Ok(Some(set))
-}
-
-/// For a reader given one log: if `log` sits in an output set (a `runs.mcap` with an
-/// `outputs.json` or other run files beside it), checks that set. A lone log is not checked
-/// here (its CRCs are, when it is read).
-pub fn verify_log_in_set(log: &Path) -> Result<Option<OutputSet>, OutDirError> {
-    let Some(dir) = log.parent() else {
-        return Ok(None);
-    };
-    let dir = if dir.as_os_str().is_empty() {
-        Path::new(".")
-    } else {
-        dir
-    };
-    let in_a_set = [OUTPUTS_FILE, "runs.csv", "runs.parquet"]
-        .iter()
-        .any(|f| dir.join(f).exists());
-    if log.file_name().is_none_or(|n| n != "runs.mcap") || !in_a_set {
-        return Ok(None);
-    }
-    verify_output_set(dir)
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::{LOCK_FILE, host_name, manifest_hash, verify_output_set};
 
     fn scratch(name: &str) -> PathBuf {
         let dir =
@@ -606,14 +464,13 @@ mod tests {
         dir
     }
 
-    #[test]
-    fn temporary_names_give_their_pid() {
-        assert_eq!(temporary_pid(".runs.csv.123.tmp"), Some(123));
-        assert_eq!(temporary_pid(".runs.mcap.77.4.tmp"), Some(77));
-        assert_eq!(temporary_pid(".staging.9"), Some(9));
-        assert_eq!(temporary_pid(".bcbench.lock.5.tmp"), Some(5));
-        assert_eq!(temporary_pid("runs.csv"), None);
-        assert_eq!(temporary_pid(".bcbench.lock"), None);
+    fn info(experiment: &str) -> SetInfo<'_> {
+        SetInfo {
+            experiment,
+            code_version: "v",
+            manifest_hash: manifest_hash([]),
+            partial: None,
+        }
     }
 
     #[test]
@@ -649,11 +506,10 @@ mod tests {
         let out = OutputDir::open(&dir).unwrap();
         assert_eq!(out.warnings.len(), 2, "{:?}", out.warnings);
         assert!(out.warnings[0].contains("stale lock"), "{:?}", out.warnings);
-        let names: Vec<String> = std::fs::read_dir(&dir)
+        let mut names: Vec<String> = std::fs::read_dir(&dir)
             .unwrap()
             .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
             .collect();
-        let mut names = names;
         names.sort();
         assert_eq!(names, [LOCK_FILE, "keep.txt"]);
         drop(out);
@@ -685,7 +541,7 @@ mod tests {
             verify_output_set(&dir).unwrap().is_none(),
             "nothing written yet"
         );
-        let set = out.write_set(&[], "v", "exp").unwrap();
+        let set = out.write_set(&[], &info("exp"), &[]).unwrap();
         assert_eq!(set.files.len(), 3);
         assert_eq!(verify_output_set(&dir).unwrap(), Some(set.clone()));
         assert!(
@@ -699,6 +555,16 @@ mod tests {
             e.contains("runs.csv") && e.contains("does not match"),
             "{e}"
         );
+        // An outputs.json that lists only the log leaves the tables unchecked: refused.
+        let mut only_log = set.clone();
+        only_log.files.retain(|f| f.file == "runs.mcap");
+        std::fs::write(
+            dir.join(OUTPUTS_FILE),
+            serde_json::to_vec(&only_log).unwrap(),
+        )
+        .unwrap();
+        let e = verify_output_set(&dir).unwrap_err().to_string();
+        assert!(e.contains("does not list runs.csv, runs.parquet"), "{e}");
         // No outputs.json beside the files.
         std::fs::remove_file(dir.join(OUTPUTS_FILE)).unwrap();
         let e = verify_output_set(&dir).unwrap_err().to_string();
@@ -706,6 +572,46 @@ mod tests {
             e.contains("outputs.json") && e.contains("did not finish"),
             "{e}"
         );
+        drop(out);
+        let _ = std::fs::remove_dir_all(&dir);
+    }
+
+    #[test]
+    fn a_commit_replaces_the_old_set_and_removes_its_stale_files() {
+        let dir = scratch("tree");
+        let out = OutputDir::open(&dir).unwrap();
+        let write = |files: &[&str]| {
+            let staging = out.stage().unwrap();
+            for f in files {
+                let p = staging.path().join(f);
+                std::fs::create_dir_all(p.parent().unwrap()).unwrap();
+                std::fs::write(p, f.as_bytes()).unwrap();
+            }
+            out.commit(
+                staging,
+                "set.json",
+                &["index"],
+                &|n| n.starts_with("piece"),
+                |files| FileSet {
+                    kind: "test".into(),
+                    source_hash: "v".into(),
+                    files,
+                },
+            )
+            .unwrap()
+        };
+        std::fs::write(dir.join("piece-9"), b"from before the sets").unwrap();
+        std::fs::write(dir.join("other"), b"not ours").unwrap();
+        let first = write(&["piece-1", "piece-2", "sub/a", "index"]);
+        assert_eq!(first.files.last().unwrap().file, "index");
+        assert!(!dir.join("piece-9").exists(), "a stale piece goes");
+        let second = write(&["piece-1", "index"]);
+        assert_eq!(second.files.len(), 2);
+        assert!(!dir.join("piece-2").exists() && !dir.join("sub/a").exists());
+        assert!(dir.join("other").exists(), "files not of a set stay");
+        let listed: FileSet =
+            serde_json::from_slice(&std::fs::read(dir.join("set.json")).unwrap()).unwrap();
+        assert_eq!(listed, second);
         drop(out);
         let _ = std::fs::remove_dir_all(&dir);
     }

@@ -24,8 +24,8 @@ use serde::{Deserialize, Serialize};
 
 use crate::runner::Prepared;
 use crate::{
-    CacheStats, Case, Error, LoggedRun, Manifest, Registry, Resolution, RunOptions, RunRecord,
-    Store, digest, output_error, run_cached, write_atomic, write_log, write_runs,
+    CacheStats, Case, Error, LoggedRun, Manifest, OutputDir, Registry, Resolution, RunOptions,
+    RunRecord, SetInfo, Store, digest, manifest_hash, output_error, run_cached,
 };
 
 /// Name of the plan file in a shard's output directory.
@@ -34,6 +34,10 @@ pub const SHARD_FILE: &str = "shard.json";
 /// Version of the [`SHARD_FILE`] format (2: a plan entry's resolution is `nodes` or
 /// `spacing`, as the manifest gave it).
 pub const SHARD_FORMAT: u32 = 2;
+
+/// The most shards a split may have (the most Slurm array tasks `bcbench slurm` writes): a
+/// larger `N` is refused before anything is sized by it.
+pub const MAX_SHARDS: usize = 100_000;
 
 /// One share of an experiment: shard `index` (1-based) of `count`. In [`SHARD_FILE`] its
 /// fields are `shard` and `shards`.
@@ -47,9 +51,12 @@ pub struct Shard {
     pub count: usize,
 }
 
-/// A `--shard` value that is not `K/N` with `1 <= K <= N`.
+/// A `--shard` value that is not `K/N` with `1 <= K <= N <=` [`MAX_SHARDS`].
 #[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
-#[error("invalid shard `{text}`: {reason}; expected K/N with 1 <= K <= N, such as 2/4")]
+#[error(
+    "invalid shard `{text}`: {reason}; expected K/N with 1 <= K <= N <= {MAX_SHARDS}, such as \
+     2/4"
+)]
 pub struct ShardSpecError {
     /// The text given.
     pub text: String,
@@ -69,16 +76,34 @@ impl FromStr for Shard {
             .split_once('/')
             .ok_or_else(|| fail("there is no `/`"))?;
         let number = |s: &str, what: &str| {
-            s.trim()
-                .parse::<usize>()
-                .map_err(|_| fail(&format!("{what} `{s}` is not a whole number")))
+            let t = s.trim();
+            if !t.is_empty() && t.bytes().all(|b| b.is_ascii_digit()) {
+                // All digits: only too many of them fail to parse.
+                t.parse::<usize>()
+                    .ok()
+                    .filter(|&v| v <= MAX_SHARDS)
+                    .ok_or_else(|| fail(&format!("{what} `{t}` is too large")))
+            } else {
+                Err(fail(&format!("{what} `{s}` is not a whole number")))
+            }
         };
         let (index, count) = (number(k, "K")?, number(n, "N")?);
+        Self::new(index, count).map_err(|e| fail(&e))
+    }
+}
+
+impl Shard {
+    /// Shard `index` of `count`, if `1 <= index <= count <=` [`MAX_SHARDS`]; otherwise what
+    /// is wrong.
+    pub fn new(index: usize, count: usize) -> Result<Self, String> {
         if count == 0 {
-            return Err(fail("N must be at least 1"));
+            return Err("N must be at least 1".into());
+        }
+        if count > MAX_SHARDS {
+            return Err(format!("N = {count} is too large"));
         }
         if index == 0 || index > count {
-            return Err(fail(&format!("K must be in 1..={count}")));
+            return Err(format!("K must be in 1..={count}"));
         }
         Ok(Self { index, count })
     }
@@ -128,8 +153,10 @@ pub fn case_id(case: &Case, registry: &Registry) -> String {
 /// it independently of its position (such as its case id and label). Greedy
 /// longest-processing-time: by decreasing cost, then increasing key, each case goes to the
 /// least loaded shard (the lowest one on a tie). `count` 0 is treated as 1.
+/// `count` above [`MAX_SHARDS`] is treated as [`MAX_SHARDS`].
 pub fn assign_shards(costs: &[f64], keys: &[String], count: usize) -> Vec<usize> {
-    let count = count.max(1);
+    use std::cmp::Reverse;
+    let count = count.clamp(1, MAX_SHARDS);
     let mut order: Vec<usize> = (0..costs.len()).collect();
     order.sort_by(|&a, &b| {
         costs[b]
@@ -137,17 +164,18 @@ pub fn assign_shards(costs: &[f64], keys: &[String], count: usize) -> Vec<usize>
             .then_with(|| keys[a].cmp(&keys[b]))
             .then(a.cmp(&b))
     });
-    let mut load = vec![0.0_f64; count];
+    // The least loaded shard, the lowest on a tie: a min-heap of (load, shard). Loads are
+    // sums of positive costs, so their bit patterns order as the values do.
+    let mut heap: std::collections::BinaryHeap<Reverse<(u64, usize)>> = (0..count)
+        .map(|s| Reverse((0.0_f64.to_bits(), s)))
+        .collect();
     let mut shard_of = vec![0; costs.len()];
     for i in order {
-        let mut best = 0;
-        for s in 1..count {
-            if load[s] < load[best] {
-                best = s;
-            }
-        }
-        load[best] += costs[i];
+        let Some(Reverse((load, best))) = heap.pop() else {
+            break;
+        };
         shard_of[i] = best;
+        heap.push(Reverse(((f64::from_bits(load) + costs[i]).to_bits(), best)));
     }
     shard_of
 }
@@ -240,12 +268,10 @@ impl ShardInfo {
         registry: &Registry,
         shard: Shard,
     ) -> Result<Self, ShardSpecError> {
-        if shard.index == 0 || shard.index > shard.count {
-            return Err(ShardSpecError {
-                text: shard.to_string(),
-                reason: format!("K must be in 1..={}", shard.count),
-            });
-        }
+        Shard::new(shard.index, shard.count).map_err(|reason| ShardSpecError {
+            text: shard.to_string(),
+            reason,
+        })?;
         let plan = plan(cases, registry);
         let costs: Vec<f64> = plan.iter().map(|e| e.cost).collect();
         let keys: Vec<String> = plan
@@ -271,11 +297,20 @@ impl ShardInfo {
     pub fn cost(&self) -> f64 {
         self.cases.iter().map(|&i| self.plan[i].cost).sum()
     }
+
+    /// [`crate::manifest_hash`] of the whole plan: what the shard's `outputs.json` records
+    /// (and a single run of the manifest would).
+    pub fn manifest_hash(&self) -> String {
+        manifest_hash(self.plan.iter().map(|e| e.case_id.as_str()))
+    }
 }
 
 /// Runs shard `shard` of `manifest` through the cache in `store` and writes
-/// `dir/runs.csv`, `dir/runs.parquet`, `dir/runs.mcap` (its cases, in manifest order) and
-/// `dir/shard.json` (the plan). Returns the logged runs, what the cache did and the plan.
+/// `dir/runs.csv`, `dir/runs.parquet`, `dir/runs.mcap` (its cases, in manifest order),
+/// `dir/shard.json` (the plan) and last `dir/outputs.json`, through the same writer as a
+/// whole run ([`OutputDir`]: the directory is checked and locked before any case is
+/// computed). Returns the logged runs, what the cache did (with the writer's warnings) and
+/// the plan.
 pub fn run_shard(
     manifest: &Manifest,
     registry: &Registry,
@@ -284,6 +319,7 @@ pub fn run_shard(
     progress: Option<&(dyn Fn(&RunRecord) + Sync)>,
     shard: Shard,
 ) -> Result<(Vec<LoggedRun>, CacheStats, ShardInfo), Error> {
+    let out = OutputDir::open(dir)?;
     let all = manifest.cases();
     let info = ShardInfo::new(&manifest.experiment.name, &all, registry, shard)
         .map_err(|e| output_error(dir, e))?;
@@ -293,14 +329,19 @@ pub fn run_shard(
         progress,
         export_matrix: None,
     };
-    let (runs, stats) = run_cached(&cases, registry, store, &options);
-    let records: Vec<RunRecord> = runs.iter().map(|r| r.0.clone()).collect();
-    write_runs(dir, &records)?;
-    let log = dir.join("runs.mcap");
-    write_log(&log, &runs, registry.code_version()).map_err(|e| output_error(&log, e))?;
+    let (runs, mut stats) = run_cached(&cases, registry, store, &options);
     let file = dir.join(SHARD_FILE);
-    let text = serde_json::to_string_pretty(&info).map_err(|e| output_error(&file, e))?;
-    write_atomic(&file, text.as_bytes()).map_err(|e| output_error(&file, e))?;
+    let text = serde_json::to_vec_pretty(&info).map_err(|e| output_error(&file, e))?;
+    let set = SetInfo {
+        experiment: &manifest.experiment.name,
+        code_version: registry.code_version(),
+        manifest_hash: info.manifest_hash(),
+        partial: None,
+    };
+    out.write_set(&runs, &set, &[(SHARD_FILE, text)])?;
+    let mut warnings = out.warnings.clone();
+    warnings.append(&mut stats.warnings);
+    stats.warnings = warnings;
     Ok((runs, stats, info))
 }
 
@@ -342,6 +383,24 @@ mod tests {
             let e = bad.parse::<Shard>().unwrap_err();
             assert!(e.to_string().contains("expected K/N"), "{bad}: {e}");
         }
+        // Too large: said so, with the cap, never "not a whole number" or an allocation.
+        for (bad, what) in [
+            ("1/1000000000", "N `1000000000` is too large"),
+            ("1/100001", "N `100001` is too large"),
+            ("1/99999999999999999999999", "is too large"),
+            (
+                "99999999999999999999/3",
+                "K `99999999999999999999` is too large",
+            ),
+        ] {
+            let e = bad.parse::<Shard>().unwrap_err().to_string();
+            assert!(e.contains(what) && e.contains("N <= 100000"), "{bad}: {e}");
+        }
+        assert_eq!(
+            "3/100000".parse::<Shard>().unwrap().count,
+            MAX_SHARDS,
+            "the cap itself is allowed"
+        );
     }
 
     #[test]
@@ -412,6 +471,34 @@ mod tests {
         assert_ne!(a[0].plan, b[0].plan, "the manifest order did change");
         for (x, y) in a.iter().zip(&b) {
             assert_eq!(ids(x), ids(y));
+        }
+    }
+
+    #[test]
+    fn the_heap_assigns_as_the_linear_scan_does() {
+        // The straightforward O(cases x shards) scan, for reference.
+        let scan = |costs: &[f64], count: usize| {
+            let mut order: Vec<usize> = (0..costs.len()).collect();
+            order.sort_by(|&a, &b| costs[b].total_cmp(&costs[a]).then(a.cmp(&b)));
+            let mut load = vec![0.0_f64; count];
+            let mut of = vec![0; costs.len()];
+            for i in order {
+                let best = (0..count).fold(0, |b, s| if load[s] < load[b] { s } else { b });
+                load[best] += costs[i];
+                of[i] = best;
+            }
+            of
+        };
+        let costs: Vec<f64> = (0..200)
+            .map(|i| f64::from((i * 37) % 11 + 1) * 0.3)
+            .collect();
+        let keys: Vec<String> = (0..200).map(|i| format!("{i:03}")).collect();
+        for count in [1, 2, 3, 7, 64, 300] {
+            assert_eq!(
+                assign_shards(&costs, &keys, count),
+                scan(&costs, count),
+                "{count}"
+            );
         }
     }
 

@@ -12,6 +12,12 @@
 //!
 //! Numbers are stored as base64 binary (exact, NaN included), strings as ASCII.
 //!
+//! The export is one set of its output directory ([`crate::OutputDir`]): written under a
+//! staging directory, then the old `runs.pvd` is removed before any piece is replaced, the
+//! pieces are put in place, `runs.pvd` last, and [`VTK_SET_FILE`] lists them all. Pieces of
+//! an earlier, larger export are removed. A log that sits in a run set must be that set's
+//! (checked with [`crate::verify_log_in_set`]).
+//!
 //! Entry point: [`export_vtk`].
 
 use std::collections::BTreeMap;
@@ -21,7 +27,16 @@ use std::path::{Path, PathBuf};
 use base64::Engine as _;
 use base64::engine::general_purpose::STANDARD as BASE64;
 
-use crate::{FIELDS_TOPIC, LogError, PROBE_KIND, RunRecord, decode_log, write_atomic};
+use crate::{
+    FIELDS_TOPIC, FileSet, LogError, OutDirError, OutputDir, PROBE_KIND, RunRecord, decode_log,
+    decode_metadata, verify_log_in_set, write_atomic,
+};
+
+/// The set manifest of an export, written last in its output directory.
+pub const VTK_SET_FILE: &str = "vtk-outputs.json";
+
+/// The collection file of an export: its index, put in place last.
+const PVD_FILE: &str = "runs.pvd";
 
 /// A log that cannot be exported.
 #[derive(Debug, thiserror::Error)]
@@ -34,8 +49,11 @@ pub enum VtkError {
         /// Why.
         source: LogError,
     },
+    /// The output directory cannot be used, or the log's set is incomplete or mixed.
+    #[error(transparent)]
+    Set(#[from] OutDirError),
     /// A file cannot be written.
-    #[error("{}: {source}", path.display())]
+    #[error("output file: {}: {source}", path.display())]
     Write {
         /// The file.
         path: PathBuf,
@@ -97,11 +115,28 @@ fn kind_codes(bytes: &[u8], path: &Path) -> Result<BTreeMap<String, i32>, VtkErr
         .collect()
 }
 
+/// `text` as XML attribute or element text: markup characters as entities, tab, newline and
+/// carriage return as character references (so an attribute keeps them), and characters XML
+/// 1.0 cannot hold at all (NUL and the other control characters) as the visible text
+/// `\u{XXXX}`.
 fn escape(text: &str) -> String {
-    text.replace('&', "&amp;")
-        .replace('<', "&lt;")
-        .replace('>', "&gt;")
-        .replace('"', "&quot;")
+    let mut out = String::with_capacity(text.len());
+    for c in text.chars() {
+        match c {
+            '&' => out.push_str("&amp;"),
+            '<' => out.push_str("&lt;"),
+            '>' => out.push_str("&gt;"),
+            '"' => out.push_str("&quot;"),
+            '\t' | '\n' | '\r' => {
+                let _ = write!(out, "&#{};", u32::from(c));
+            }
+            c if c < ' ' || c == '\u{7f}' || c == '\u{fffe}' || c == '\u{ffff}' => {
+                let _ = write!(out, "\\u{{{:04x}}}", u32::from(c));
+            }
+            c => out.push(c),
+        }
+    }
+    out
 }
 
 /// A base64 binary block: the byte count as a little-endian u64, then the bytes.
@@ -270,10 +305,20 @@ fn polydata(r: &RunRecord, pts: &Points, kinds: &[i32], kind_names: &[String]) -
     s
 }
 
+/// Whether `name` is a piece of an export (`run-KKKK.vtp`).
+fn is_piece(name: &str) -> bool {
+    name.strip_prefix("run-")
+        .and_then(|n| n.strip_suffix(".vtp"))
+        .is_some_and(|k| !k.is_empty() && k.bytes().all(|b| b.is_ascii_digit()))
+}
+
 /// Writes `out/run-KKKK.vtp` for every run of the log at `log` that has point fields (K is
 /// the run's index in the log) and `out/runs.pvd`, the collection of them with the run index
-/// as time step. Creates `out`.
+/// as time step, as one set (see the module note). `out` is checked, created and locked
+/// before the log is read.
 pub fn export_vtk(log: &Path, out: &Path) -> Result<VtkFiles, VtkError> {
+    let dir = OutputDir::open(out)?;
+    verify_log_in_set(log)?;
     let bytes = std::fs::read(log).map_err(|source| VtkError::Read {
         path: log.to_path_buf(),
         source: LogError::Io {
@@ -285,6 +330,10 @@ pub fn export_vtk(log: &Path, out: &Path) -> Result<VtkFiles, VtkError> {
         path: log.to_path_buf(),
         source,
     })?;
+    let code_version = decode_metadata(&bytes)
+        .ok()
+        .and_then(|mut m| m.remove("source_hash"))
+        .unwrap_or_default();
     let codes = kind_codes(&bytes, log)?;
     let max_code = codes.values().copied().max().unwrap_or(-1);
     let mut kind_names = vec![String::new(); usize::try_from(max_code + 1).unwrap_or(0)];
@@ -293,14 +342,16 @@ pub fn export_vtk(log: &Path, out: &Path) -> Result<VtkFiles, VtkError> {
             kind_names[c] = name.clone();
         }
     }
-    let write = |path: &Path, text: &str| {
-        write_atomic(path, text.as_bytes()).map_err(|source| VtkError::Write {
-            path: path.to_path_buf(),
+    let staging = dir.stage()?;
+    let write = |name: &str, text: &str| {
+        let path = staging.path().join(name);
+        write_atomic(&path, text.as_bytes()).map_err(|source| VtkError::Write {
+            path: out.join(name),
             source,
         })
     };
     let mut files = VtkFiles {
-        pvd: out.join("runs.pvd"),
+        pvd: out.join(PVD_FILE),
         pieces: Vec::new(),
         without_fields: 0,
     };
@@ -325,8 +376,7 @@ pub fn export_vtk(log: &Path, out: &Path) -> Result<VtkFiles, VtkError> {
             })
             .collect::<Result<Vec<i32>, _>>()?;
         let name = format!("run-{index:04}.vtp");
-        let path = out.join(&name);
-        write(&path, &polydata(record, &pts, &kinds, &kind_names))?;
+        write(&name, &polydata(record, &pts, &kinds, &kind_names))?;
         let _ = writeln!(
             pvd,
             "<DataSet timestep=\"{index}\" group=\"\" part=\"0\" name=\"{}\" file=\"{name}\"/>",
@@ -335,10 +385,17 @@ pub fn export_vtk(log: &Path, out: &Path) -> Result<VtkFiles, VtkError> {
                 record.label, record.problem, record.case_id
             ))
         );
-        files.pieces.push(path);
+        files.pieces.push(out.join(&name));
     }
     pvd.push_str("</Collection>\n</VTKFile>\n");
-    write(&files.pvd, &pvd)?;
+    write(PVD_FILE, &pvd)?;
+    dir.commit(staging, VTK_SET_FILE, &[PVD_FILE], &is_piece, |files| {
+        FileSet {
+            kind: "vtk".into(),
+            source_hash: code_version,
+            files,
+        }
+    })?;
     Ok(files)
 }
 
@@ -351,6 +408,15 @@ mod tests {
         let b = BASE64.decode(binary(&[1, 2, 3])).unwrap();
         assert_eq!(&b[..8], &3u64.to_le_bytes());
         assert_eq!(&b[8..], &[1, 2, 3]);
+    }
+
+    #[test]
+    fn control_characters_never_reach_the_xml_raw() {
+        let e = escape("a\nb\0c\u{1}<&\"\t");
+        assert_eq!(e, "a&#10;b\\u{0000}c\\u{0001}&lt;&amp;&quot;&#9;");
+        assert!(e.chars().all(|c| c >= ' '));
+        assert!(is_piece("run-0003.vtp") && is_piece("run-12345.vtp"));
+        assert!(!is_piece("run-.vtp") && !is_piece("runs.pvd") && !is_piece("run-1.vtp.x"));
     }
 
     #[test]

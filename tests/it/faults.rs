@@ -93,7 +93,8 @@ fn counts(stdout: &str) -> (usize, usize) {
     (nums[0], nums[1])
 }
 
-fn ok(o: &Output) -> String {
+/// Asserts that the command succeeded and returns its standard output.
+pub fn ok(o: &Output) -> String {
     assert!(
         o.status.success(),
         "exit {:?}\n{}",

@@ -13,4 +13,5 @@ mod fuzz;
 mod layouts;
 mod manifest_errors;
 mod pair_orders;
+mod set_faults;
 mod shard;

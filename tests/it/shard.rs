@@ -1,11 +1,12 @@
 //! Sharded runs merged back: equal to a single run apart from timing and host fields, and
-//! readable by the paper's report.
+//! readable by the paper's report; shards written as sets, and what a merge refuses.
 
 use std::path::{Path, PathBuf};
 
 use bcbench_harness::{
-    LoggedRun, Manifest, RunRecord, Shard, Store, merge_shards, read_log, read_runs,
-    run_experiment, run_shard,
+    LOCK_FILE, LoggedRun, Manifest, OUTPUTS_FILE, OutputSet, RUN_FILES, Registry, RunRecord,
+    SHARD_FILE, Shard, Store, check_results, host_name, merge_shards, read_log, read_runs,
+    run_experiment, run_shard, verify_output_set,
 };
 use bcbench_sun2023::{EXPERIMENTS, REVIEWER_EXPERIMENTS, ReproduceOptions, STUDIES};
 
@@ -121,4 +122,264 @@ fn report_and_reproduce_read_merged_directories() {
 
     // The shards filled the cache: reproduce computes nothing and writes the same report.
     bcbench_sun2023::assert_cached_rerun(&options, &registry, &merged_report);
+}
+
+/// A small manifest (VPM/MPS, three grids) in `dir`, parsed with `registry`.
+fn small(dir: &Path, registry: &Registry) -> (PathBuf, Manifest) {
+    let path = crate::set_faults::tiny_manifest(dir, "sets", "[7, 9, 11]");
+    let manifest = Manifest::load(&path, registry).unwrap();
+    (path, manifest)
+}
+
+/// A scratch directory `name` with `experiments/sets.toml` ([`small`]): the directory, the
+/// experiments directory, the manifest's path and the manifest.
+fn experiments_dir(name: &str, registry: &Registry) -> (PathBuf, PathBuf, PathBuf, Manifest) {
+    let dir = scratch(name);
+    let experiments = dir.join("experiments");
+    std::fs::create_dir_all(&experiments).unwrap();
+    let (path, manifest) = small(&experiments, registry);
+    (dir, experiments, path, manifest)
+}
+
+/// Shard `k` of 2 of `manifest` into `dir/shard-k`.
+fn shard_of(manifest: &Manifest, registry: &Registry, dir: &Path, k: usize) -> PathBuf {
+    let out = dir.join(format!("shard-{k}"));
+    let shard = Shard { index: k, count: 2 };
+    run_shard(manifest, registry, &out, None, None, shard).unwrap();
+    out
+}
+
+/// Edits `dir/shard.json` with `edit` and updates its entry in `outputs.json`, as a forger
+/// would, so that only the plan's own checks can catch it.
+fn forge(dir: &Path, edit: impl FnOnce(&mut serde_json::Value)) {
+    let file = dir.join(SHARD_FILE);
+    let mut plan: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(&file).unwrap()).unwrap();
+    edit(&mut plan);
+    let bytes = serde_json::to_vec_pretty(&plan).unwrap();
+    std::fs::write(&file, &bytes).unwrap();
+    let outputs = dir.join(OUTPUTS_FILE);
+    let mut set: OutputSet = serde_json::from_slice(&std::fs::read(&outputs).unwrap()).unwrap();
+    let entry = set.files.iter_mut().find(|f| f.file == SHARD_FILE).unwrap();
+    entry.sha256 = bcbench_harness::sha256_hex(&bytes);
+    entry.bytes = bytes.len() as u64;
+    std::fs::write(&outputs, serde_json::to_vec_pretty(&set).unwrap()).unwrap();
+}
+
+/// A registry of VPM and MPS only, of the code version `version`.
+fn registry_of(version: &str) -> Registry {
+    let mut r = Registry::new(version);
+    r.add_boundary::<bcbench_vpm::Vpm>().unwrap();
+    r.add_interior::<bcbench_mps::Mps>().unwrap();
+    r
+}
+
+#[test]
+fn a_shard_is_written_as_a_set_and_refuses_a_locked_directory_before_computing() {
+    let dir = scratch("shard-set");
+    let registry = registry();
+    let (path, manifest) = small(&dir, &registry);
+    let out = shard_of(&manifest, &registry, &dir, 1);
+    let set = verify_output_set(&out).unwrap().expect("outputs.json");
+    let listed: Vec<&str> = set.files.iter().map(|f| f.file.as_str()).collect();
+    assert_eq!(listed, [RUN_FILES.as_slice(), &[SHARD_FILE]].concat());
+    // A shard into a directory another run holds (a live pid on this host: this test's) is
+    // refused at once, naming the holder, and computes nothing.
+    std::fs::write(
+        out.join(LOCK_FILE),
+        format!("pid={}\nhost={}\n", std::process::id(), host_name()),
+    )
+    .unwrap();
+    let dead = 4_194_304 + 29;
+    let tmp = out.join(format!(".runs.csv.{dead}.1.tmp"));
+    std::fs::write(&tmp, b"half").unwrap();
+    let cache = dir.join("cache");
+    let o = std::process::Command::new(env!("CARGO_BIN_EXE_bcbench"))
+        .args(["run", path.to_str().unwrap(), "--shard", "2/2", "--cache"])
+        .arg(&cache)
+        .arg("--out")
+        .arg(&out)
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(1), "{o:?}");
+    let stderr = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        stderr.contains("in use by another run")
+            && stderr.contains(&format!("pid {}", std::process::id())),
+        "{stderr}"
+    );
+    assert!(!cache.exists(), "nothing was computed");
+    // Once free, the next shard there removes the dead temporary.
+    std::fs::remove_file(out.join(LOCK_FILE)).unwrap();
+    run_shard(
+        &manifest,
+        &registry,
+        &out,
+        None,
+        None,
+        Shard { index: 2, count: 2 },
+    )
+    .unwrap();
+    assert!(!tmp.exists());
+}
+
+#[test]
+fn too_many_shards_are_refused_with_the_cap_not_an_allocation() {
+    let dir = scratch("shard-cap");
+    let (path, _) = small(&dir, &registry());
+    for (spec, what) in [
+        ("1/1000000000", "N `1000000000` is too large"),
+        ("1/184467440737095516160", "is too large"),
+    ] {
+        let o = std::process::Command::new(env!("CARGO_BIN_EXE_bcbench"))
+            .args(["run", path.to_str().unwrap(), "--no-cache", "--shard", spec])
+            .arg("--out")
+            .arg(dir.join("out"))
+            .output()
+            .unwrap();
+        let stderr = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "{spec}: {stderr}");
+        assert!(
+            stderr.contains(what) && stderr.contains("100000"),
+            "{stderr}"
+        );
+    }
+}
+
+#[test]
+fn merge_refuses_invalid_or_forged_shard_plans_naming_what_is_wrong() {
+    let dir = scratch("shard-forged");
+    let registry = registry();
+    let (_, manifest) = small(&dir, &registry);
+    let good = shard_of(&manifest, &registry, &dir, 1);
+    let other = shard_of(&manifest, &registry, &dir, 2);
+    type Edit = fn(&mut serde_json::Value);
+    let cases: [(&str, Edit); 5] = [
+        ("`shard` = 5, `shards` = 0", |p| {
+            p["shard"] = 5.into();
+            p["shards"] = 0.into();
+        }),
+        ("`shard` = 3, `shards` = 2", |p| p["shard"] = 3.into()),
+        ("`shards` = 1000000", |p| p["shards"] = 1_000_000.into()),
+        ("hashes to", |p| p["plan_hash"] = "0".repeat(64).into()),
+        ("`cases` lists", |p| {
+            p["cases"] = serde_json::json!([0, 1, 2])
+        }),
+    ];
+    for (k, (message, edit)) in cases.into_iter().enumerate() {
+        let copy = dir.join(format!("forged-{k}"));
+        std::fs::create_dir_all(&copy).unwrap();
+        for f in std::fs::read_dir(&good).unwrap().flatten() {
+            std::fs::copy(f.path(), copy.join(f.file_name())).unwrap();
+        }
+        forge(&copy, edit);
+        let out = dir.join(format!("merged-{k}"));
+        let e = merge_shards(&[copy, other.clone()], &out, false)
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains(message) && e.contains(SHARD_FILE),
+            "{message}: {e}"
+        );
+        assert!(!out.join("runs.mcap").exists());
+    }
+}
+
+#[test]
+fn merge_refuses_shards_of_another_code_version_and_its_own_input_as_output() {
+    let dir = scratch("shard-version");
+    let (_, manifest) = small(&dir, &registry_of("version-a"));
+    let a = shard_of(&manifest, &registry_of("version-a"), &dir, 1);
+    let b = dir.join("b");
+    let s = Shard { index: 2, count: 2 };
+    run_shard(&manifest, &registry_of("version-b"), &b, None, None, s).unwrap();
+    let e = merge_shards(&[a.clone(), b.clone()], &dir.join("m"), false)
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("`version-b`") && e.contains("`version-a`") && e.contains("code version"),
+        "{e}"
+    );
+    // OUT is one of the inputs: refused before anything is written, the shard unchanged.
+    let before = std::fs::read(a.join("runs.mcap")).unwrap();
+    let e = merge_shards(std::slice::from_ref(&a), &a, true)
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("is also given as the shard directory"), "{e}");
+    assert_eq!(std::fs::read(a.join("runs.mcap")).unwrap(), before);
+    assert!(verify_output_set(&a).unwrap().is_some());
+}
+
+#[test]
+fn a_partial_merge_is_marked_and_inspect_and_report_say_so() {
+    let registry = registry();
+    let (dir, experiments, _, manifest) = experiments_dir("shard-partial", &registry);
+    let shard = shard_of(&manifest, &registry, &dir, 1);
+    let results = dir.join("results");
+    let merged = results.join("sets");
+    let report = merge_shards(&[shard], &merged, true).unwrap();
+    assert!(!report.missing.is_empty());
+    let set = verify_output_set(&merged).unwrap().unwrap();
+    let partial = set.partial.expect("marked partial");
+    assert_eq!((partial.missing, partial.total), (report.missing.len(), 3));
+    let o = std::process::Command::new(env!("CARGO_BIN_EXE_bcbench"))
+        .arg("inspect")
+        .arg(merged.join("runs.mcap"))
+        .output()
+        .unwrap();
+    let stdout = String::from_utf8_lossy(&o.stdout);
+    assert!(
+        o.status.success() && stdout.contains("partial merge") && stdout.contains("of the 3 cases"),
+        "{o:?}"
+    );
+    let warnings = check_results(&experiments, &results, &["sets"], &registry).unwrap();
+    assert!(
+        warnings.iter().any(|w| w.contains("partial merge")),
+        "{warnings:?}"
+    );
+}
+
+#[test]
+fn a_log_of_a_changed_manifest_is_refused_naming_both_hashes() {
+    let registry = registry();
+    let (dir, experiments, path, manifest) = experiments_dir("shard-bound", &registry);
+    let results = dir.join("results");
+    run_experiment(&manifest, &registry, &results.join("sets"), None, None).unwrap();
+    assert!(
+        check_results(&experiments, &results, &["sets"], &registry)
+            .unwrap()
+            .is_empty()
+    );
+    // Comments and formatting do not change the manifest hash.
+    let text = std::fs::read_to_string(&path).unwrap();
+    std::fs::write(&path, format!("# a comment\n{text}")).unwrap();
+    assert!(
+        check_results(&experiments, &results, &["sets"], &registry)
+            .unwrap()
+            .is_empty()
+    );
+    // Runs of another code version: a warning naming both.
+    let warnings = check_results(&experiments, &results, &["sets"], &registry_of("older")).unwrap();
+    assert!(
+        warnings
+            .iter()
+            .any(|w| w.contains("`older`") && w.contains(registry.code_version())),
+        "{warnings:?}"
+    );
+    // The manifest changed after the run (noise, as in a modified irregular.toml): refused.
+    std::fs::write(
+        &path,
+        text.replace("n = [7, 9, 11]", "n = [7, 9, 11]\nnoise = 0.1"),
+    )
+    .unwrap();
+    let e = check_results(&experiments, &results, &["sets"], &registry)
+        .unwrap_err()
+        .to_string();
+    let set = verify_output_set(&results.join("sets")).unwrap().unwrap();
+    assert!(
+        e.contains(&set.manifest_hash)
+            && e.contains("now has manifest hash")
+            && e.contains("sets.toml"),
+        "{e}"
+    );
 }

@@ -17,8 +17,9 @@ use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 use bcbench_harness::{
-    Error, LogError, Manifest, OutputError, PluginKind, Registry, RunRecord, Status, Store,
-    input_error, output_error, progress_bar, run_experiment, with_threads,
+    Error, LogError, Manifest, OutputError, PluginKind, REPORT_INDEX, REPORT_SET_FILE, Registry,
+    RunRecord, Status, Store, input_error, output_error, progress_bar, run_experiment,
+    with_threads,
 };
 
 use crate::report::{EXPERIMENTS, REVIEWER_EXPERIMENTS, ReportError, STUDIES, build_report};
@@ -156,19 +157,44 @@ pub fn report(
         .filter(|(kind, _)| *kind == PluginKind::Boundary)
         .map(|(_, info)| (info.name, registry.natural_layout(info.name)))
         .collect();
-    let files = build_report(
-        &options.results,
-        &options.reference,
-        &options.paper,
-        registry.code_version(),
-        &|b: &str| natural.get(b).copied().unwrap_or_default(),
+    let (paper, code) = (&options.paper, registry.code_version());
+    let files = bcbench_harness::write_tree(
+        paper,
+        REPORT_SET_FILE,
+        "report",
+        code,
+        &[REPORT_INDEX],
+        |dir| {
+            let names: Vec<&str> = EXPERIMENTS
+                .iter()
+                .chain(&STUDIES)
+                .chain(&REVIEWER_EXPERIMENTS)
+                .copied()
+                .collect();
+            bcbench_harness::check_results(
+                &options.experiments,
+                &options.results,
+                &names,
+                registry,
+            )?
+            .iter()
+            .for_each(|w| eprintln!("warning: {w}"));
+            build_report(
+                &options.results,
+                &options.reference,
+                dir,
+                code,
+                &|b: &str| natural.get(b).copied().unwrap_or_default(),
+            )
+            .map_err(Error::from)
+        },
     )?;
     writeln!(
         out,
         "report: {} tables, {} figures, {} ({:.2} s)",
         files.tables.len(),
         files.figures.len(),
-        files.report.display(),
+        paper.join(REPORT_INDEX).display(),
         t.elapsed().as_secs_f64()
     )?;
     Ok(())
