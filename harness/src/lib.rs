@@ -6,6 +6,8 @@
 //! - [`Registry`]: plugins by name, and the code version that built them;
 //! - [`Manifest`]: an experiment file, validated with located errors, expanded into
 //!   [`Case`]s by [`Manifest::cases`];
+//! - [`read_input`] / [`Limits`]: every input file read under a byte cap, and the caps on the
+//!   sizes that input controls (raised by `--limit NAME=VALUE`);
 //! - [`run_cases`]: runs cases in parallel into [`RunRecord`]s (and optionally
 //!   [`RunFields`]), bit-identical for any thread count;
 //! - [`run_cached`] / [`Store`]: the result cache, keyed by the inputs and the code version;
@@ -36,7 +38,9 @@ pub use experiment::{
     THREADS_PER_CORE, input_error, max_threads, output_error, progress_bar, run_experiment,
     run_experiment_with, with_threads,
 };
+pub use input::{InputError, InputKind, human_bytes, read_input, read_text};
 pub use integrity::{MCAP_MAGIC, record_digest, sha256_hex, verify_mcap};
+pub use limits::{LimitError, LimitSetting, Limits, limits, set_limits};
 pub use lock::{
     DirLock, LOCK_FILE, UNREADABLE_LOCK_GRACE_S, clean_dead_temporaries, host_name, pid_alive,
 };
@@ -83,7 +87,9 @@ mod document;
 mod error;
 mod experiment;
 mod export;
+mod input;
 mod integrity;
+mod limits;
 mod lock;
 mod manifest;
 mod mcap_log;
