@@ -20,9 +20,9 @@ use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
 use crate::{
-    LOCK_FILE, LoggedRun, MAX_SHARDS, OUTPUTS_FILE, Partial, PlanEntry, RunRecord, SHARD_FILE,
-    SHARD_FORMAT, SetInfo, Shard, ShardInfo, assign_shards, decode_log, decode_metadata,
-    fill_orders, plan_hash, verify_output_set,
+    InputKind, LOCK_FILE, LoggedRun, MAX_SHARDS, OUTPUTS_FILE, Partial, PlanEntry, RunRecord,
+    SHARD_FILE, SHARD_FORMAT, SetInfo, Shard, ShardInfo, assign_shards, decode_log,
+    decode_metadata, fill_orders, plan_hash, read_input, verify_output_set,
 };
 
 /// Why shard outputs cannot be merged.
@@ -119,7 +119,7 @@ fn read_shard(dir: &Path, warnings: &mut Vec<String>) -> Result<ShardOutput, Mer
         message,
     };
     let plan_file = dir.join(SHARD_FILE);
-    if !plan_file.is_file() {
+    if !plan_file.exists() {
         return Err(read_error(
             &plan_file,
             "not found: is this a directory written by `run --shard`?".into(),
@@ -147,12 +147,14 @@ fn read_shard(dir: &Path, warnings: &mut Vec<String>) -> Result<ShardOutput, Mer
              written by `run --shard` of this version; rerun the shard"
         )));
     };
-    let bytes = std::fs::read(&plan_file).map_err(|e| read_error(&plan_file, e.to_string()))?;
+    let bytes = read_input(&plan_file, InputKind::SHARD_INFO)
+        .map_err(|e| read_error(&plan_file, e.to_string()))?;
     let info: ShardInfo = serde_json::from_slice(&bytes)
         .map_err(|e| read_error(&plan_file, format!("not a shard plan: {e}")))?;
     validate(&info).map_err(|m| read_error(&plan_file, m))?;
     let log = dir.join("runs.mcap");
-    let bytes = std::fs::read(&log).map_err(|e| read_error(&log, e.to_string()))?;
+    let bytes =
+        read_input(&log, InputKind::RUN_LOG).map_err(|e| read_error(&log, e.to_string()))?;
     let runs = decode_log(&bytes).map_err(|e| read_error(&log, e.to_string()))?;
     let meta = decode_metadata(&bytes).map_err(|e| read_error(&log, e.to_string()))?;
     let code_version = meta.get("source_hash").map_or("(none)", String::as_str);

@@ -106,6 +106,9 @@ pub enum OutDirError {
         /// Why.
         message: String,
     },
+    /// A file of the set cannot be read (missing, not a regular file, over its size cap).
+    #[error("input file: {0}")]
+    Input(#[from] crate::InputError),
     /// The set in a directory is incomplete, mixed from two runs, or not the one asked for.
     #[error("input file: {}: {message}", path.display())]
     Inconsistent {
@@ -428,7 +431,7 @@ fn old_files(path: &Path) -> Vec<String> {
     struct Listing {
         files: Vec<OutputEntry>,
     }
-    std::fs::read(path)
+    crate::read_input(path, crate::InputKind::OUTPUT_SET)
         .ok()
         .and_then(|b| serde_json::from_slice::<Listing>(&b).ok())
         .map(|l| {

@@ -14,9 +14,23 @@
 use std::path::{Path, PathBuf};
 
 use crate::{
-    EXPERIMENT_KEY, Error, MANIFEST_HASH_KEY, Manifest, OUTPUTS_FILE, OutDirError, OutputSet,
-    RUN_FILES, Registry, SHARD_FILE, manifest_hash, plan,
+    EXPERIMENT_KEY, Error, InputError, InputKind, MANIFEST_HASH_KEY, Manifest, OUTPUTS_FILE,
+    OutDirError, OutputSet, RUN_FILES, Registry, SHARD_FILE, manifest_hash, plan, read_input,
 };
+
+/// The kind of input a file of a run set is, by its name.
+fn kind_of(file: &str) -> InputKind {
+    match file {
+        "runs.mcap" => InputKind::RUN_LOG,
+        SHARD_FILE => InputKind::SHARD_INFO,
+        _ => InputKind::RUN_TABLE,
+    }
+}
+
+/// Whether the reader's error is that the file does not exist.
+fn not_found(e: &InputError) -> bool {
+    matches!(e, InputError::Io { source, .. } if source.kind() == std::io::ErrorKind::NotFound)
+}
 
 fn inconsistent(path: PathBuf, message: impl Into<String>) -> OutDirError {
     OutDirError::Inconsistent {
@@ -31,9 +45,9 @@ fn inconsistent(path: PathBuf, message: impl Into<String>) -> OutDirError {
 /// with a file that does not match it, is an error naming the file and saying what to do.
 pub fn verify_output_set(dir: &Path) -> Result<Option<OutputSet>, OutDirError> {
     let outputs = dir.join(OUTPUTS_FILE);
-    let text = match std::fs::read(&outputs) {
+    let text = match read_input(&outputs, InputKind::OUTPUT_SET) {
         Ok(t) => t,
-        Err(e) if e.kind() == std::io::ErrorKind::NotFound => {
+        Err(e) if not_found(&e) => {
             let present: Vec<&str> = RUN_FILES
                 .into_iter()
                 .filter(|f| dir.join(f).exists())
@@ -51,12 +65,7 @@ pub fn verify_output_set(dir: &Path) -> Result<Option<OutputSet>, OutDirError> {
                 ),
             ));
         }
-        Err(source) => {
-            return Err(OutDirError::Io {
-                path: outputs,
-                source,
-            });
-        }
+        Err(e) => return Err(e.into()),
     };
     let set: OutputSet = serde_json::from_slice(&text)
         .map_err(|e| inconsistent(outputs.clone(), format!("not a valid outputs.json: {e}")))?;
@@ -96,15 +105,15 @@ pub fn verify_output_set(dir: &Path) -> Result<Option<OutputSet>, OutDirError> {
     }
     for entry in &set.files {
         let path = dir.join(&entry.file);
-        let bytes = match std::fs::read(&path) {
+        let bytes = match read_input(&path, kind_of(&entry.file)) {
             Ok(b) => b,
-            Err(e) if e.kind() == std::io::ErrorKind::NotFound => {
+            Err(e) if not_found(&e) => {
                 return Err(inconsistent(
                     path,
                     "listed in outputs.json but missing; rerun the experiment",
                 ));
             }
-            Err(source) => return Err(OutDirError::Io { path, source }),
+            Err(e) => return Err(e.into()),
         };
         let sha = crate::sha256_hex(&bytes);
         if bytes.len() as u64 != entry.bytes || sha != entry.sha256 {
@@ -147,10 +156,7 @@ pub fn verify_log_in_set(log: &Path) -> Result<Option<OutputSet>, OutDirError> {
     let Some(set) = verify_output_set(dir)? else {
         return Ok(None);
     };
-    let bytes = std::fs::read(log).map_err(|source| OutDirError::Io {
-        path: log.to_path_buf(),
-        source,
-    })?;
+    let bytes = read_input(log, InputKind::RUN_LOG)?;
     let meta = crate::decode_metadata(&bytes)
         .map_err(|e| inconsistent(log.to_path_buf(), e.to_string()))?;
     for (key, listed) in [

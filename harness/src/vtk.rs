@@ -319,13 +319,8 @@ fn is_piece(name: &str) -> bool {
 pub fn export_vtk(log: &Path, out: &Path) -> Result<VtkFiles, VtkError> {
     let dir = OutputDir::open(out)?;
     verify_log_in_set(log)?;
-    let bytes = std::fs::read(log).map_err(|source| VtkError::Read {
-        path: log.to_path_buf(),
-        source: LogError::Io {
-            path: log.to_path_buf(),
-            source,
-        },
-    })?;
+    let bytes = crate::read_input(log, crate::InputKind::RUN_LOG)
+        .map_err(|e| VtkError::Set(OutDirError::Input(e)))?;
     let runs = decode_log(&bytes).map_err(|source| VtkError::Read {
         path: log.to_path_buf(),
         source,

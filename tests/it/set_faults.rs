@@ -357,6 +357,18 @@ fn export_refuses_a_mixed_set_and_a_file_that_is_not_mcap() {
         "{stderr}"
     );
     assert!(!stderr.contains("middle of a record"), "{stderr}");
+    // A device that never ends is refused before it is read.
+    #[cfg(unix)]
+    {
+        let zero = dir.join("zero.mcap");
+        std::os::unix::fs::symlink("/dev/zero", &zero).unwrap();
+        let stderr = failed(&bcbench(
+            &["export-vtk"],
+            &[&zero, Path::new("--out"), &vtk],
+            &[],
+        ));
+        assert!(stderr.contains("not a regular file"), "{stderr}");
+    }
 }
 
 #[test]

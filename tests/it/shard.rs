@@ -285,6 +285,24 @@ fn merge_refuses_invalid_or_forged_shard_plans_naming_what_is_wrong() {
     }
 }
 
+#[cfg(unix)]
+#[test]
+fn a_shard_plan_that_is_a_device_is_refused_without_reading_it() {
+    let dir = scratch("shard-device");
+    let registry = registry();
+    let (_, manifest) = small(&dir, &registry);
+    let shard = shard_of(&manifest, &registry, &dir, 1);
+    std::fs::remove_file(shard.join(SHARD_FILE)).unwrap();
+    std::os::unix::fs::symlink("/dev/zero", shard.join(SHARD_FILE)).unwrap();
+    let e = merge_shards(&[shard], &dir.join("m"), true)
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("shard.json") && e.contains("not a regular file"),
+        "{e}"
+    );
+}
+
 #[test]
 fn merge_refuses_shards_of_another_code_version_and_its_own_input_as_output() {
     let dir = scratch("shard-version");
