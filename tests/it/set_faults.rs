@@ -213,7 +213,7 @@ fn an_export_killed_or_out_of_space_never_leaves_a_pvd_over_mixed_pieces() {
 /// The report's options over an empty results directory (every section "not run").
 fn report(results: &Path, paper: &Path, env: &[(&str, &str)]) -> Output {
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
-    let experiments = root.join("papers/sun2023/tests/data/tiny");
+    let experiments = root.join("tests/data/tiny");
     let reference = root.join("reference");
     let args = ["report", "--experiments"];
     let mut c = bin();
