@@ -14,4 +14,5 @@ mod fuzz;
 mod layouts;
 mod manifest_errors;
 mod pair_orders;
+mod set_faults;
 mod shard;
