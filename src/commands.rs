@@ -130,13 +130,23 @@ pub fn slurm(args: &SlurmArgs, registry: &Registry, out: &mut dyn Write) -> Resu
         time: args.time.clone(),
         out: dir.clone(),
         cache,
+        limits: bcbench_harness::limits().settings(),
     };
-    let files = write_slurm(&options).map_err(|e| output_error(&dir.join("slurm"), e))?;
+    let files = write_slurm(&options)?;
+    let cases = manifest.cases().len();
+    if args.tasks as usize > cases {
+        eprintln!(
+            "warning: --tasks {} is more than the {cases} cases of the manifest: {} tasks will \
+             have no case to run; --tasks {cases} gives every task one",
+            args.tasks,
+            args.tasks as usize - cases
+        );
+    }
     writeln!(
         out,
         "experiment `{}`: {} cases in {} shards\nwrote {}, {} and {}\n",
         manifest.experiment.name,
-        manifest.cases().len(),
+        cases,
         args.tasks,
         files.array.display(),
         files.merge.display(),

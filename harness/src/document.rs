@@ -55,6 +55,16 @@ pub(crate) fn join(parent: &str, key: &str) -> String {
     }
 }
 
+/// A number for a message: as written by Rust's shortest round-trip form, but in exponent
+/// notation beyond 1e15 and below 1e-5 (`1e300`, not a 301-digit integer).
+pub(crate) fn number(v: f64) -> String {
+    if v != 0.0 && v.is_finite() && (v.abs() >= 1e15 || v.abs() < 1e-5) {
+        format!("{v:e}")
+    } else {
+        format!("{v}")
+    }
+}
+
 /// A backquoted, comma-separated list.
 pub(crate) fn list(items: &[&str]) -> String {
     items

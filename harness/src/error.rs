@@ -1,7 +1,8 @@
 //! The harness's error type.
 
 use crate::{
-    ManifestError, MergeError, OutDirError, OutputError, PruneError, RegistryError, VtkError,
+    ManifestError, MergeError, OutDirError, OutputError, PruneError, RegistryError, SlurmError,
+    VtkError,
 };
 
 /// Everything that stops a harness command (a failing case does not: it is recorded).
@@ -29,6 +30,9 @@ pub enum Error {
     /// output set read back is incomplete or mixed.
     #[error(transparent)]
     OutDir(#[from] OutDirError),
+    /// The Slurm scripts cannot be generated (an unsafe value) or written.
+    #[error("slurm: {0}")]
+    Slurm(#[from] SlurmError),
     /// The result cache cannot be pruned.
     #[error(transparent)]
     Prune(#[from] PruneError),

@@ -64,8 +64,8 @@ pub use shard::{
     case_cost, case_id, plan, plan_hash, run_shard,
 };
 pub use slurm::{
-    SlurmFiles, SlurmOptions, SlurmScripts, instructions as slurm_instructions, shell_quote,
-    slurm_dir, slurm_scripts, write_slurm,
+    SlurmError, SlurmFiles, SlurmOptions, SlurmScripts, instructions as slurm_instructions,
+    shell_quote, slurm_dir, slurm_scripts, write_slurm,
 };
 pub use store::{
     CacheStats, RECORD_DIGEST_KEY, Store, StoreError, key_of, run_cached, write_atomic,

@@ -16,22 +16,73 @@ pub struct Limits {
     /// `input-bytes`: the size cap of every input file, in bytes; `None`: each kind of file
     /// has its own (see [`crate::InputKind`]).
     pub input_bytes: Option<u64>,
+    /// `cases`: the most cases a manifest may expand to.
+    pub cases: u64,
+    /// `memory`: the most memory, in bytes, a run may be estimated to keep (the point fields
+    /// and records of its cases, held until the log is written).
+    pub memory: u64,
+    /// `vertices`: the most vertices of one polygon.
+    pub vertices: u64,
+    /// `re-factor`: the largest support radius in units of `dr` (the neighbours of a
+    /// particle and the layers of wall particles grow with it).
+    pub re_factor: f64,
 }
 
 impl Limits {
     /// The defaults.
-    pub const DEFAULT: Self = Self { input_bytes: None };
+    pub const DEFAULT: Self = Self {
+        input_bytes: None,
+        cases: 100_000,
+        memory: 16 << 30,
+        vertices: 10_000,
+        re_factor: 10.0,
+    };
 
     /// The names `--limit` accepts, with what each caps.
-    pub const NAMES: [(&'static str, &'static str); 1] =
-        [("input-bytes", "the size of every input file, in bytes")];
+    pub const NAMES: [(&'static str, &'static str); 5] = [
+        ("input-bytes", "the size of every input file, in bytes"),
+        ("cases", "the cases of a manifest (default 100000)"),
+        (
+            "memory",
+            "the estimated memory of a run, in bytes (default 16 GiB)",
+        ),
+        ("vertices", "the vertices of a polygon (default 10000)"),
+        ("re-factor", "re_factor (default 10)"),
+    ];
 
     /// These limits with one `NAME=VALUE` setting applied.
     pub fn with(mut self, setting: &LimitSetting) -> Self {
-        match setting {
-            LimitSetting::InputBytes(b) => self.input_bytes = Some(*b),
+        match *setting {
+            LimitSetting::InputBytes(b) => self.input_bytes = Some(b),
+            LimitSetting::Cases(n) => self.cases = n,
+            LimitSetting::Memory(b) => self.memory = b,
+            LimitSetting::Vertices(n) => self.vertices = n,
+            LimitSetting::ReFactor(r) => self.re_factor = r,
         }
         self
+    }
+
+    /// The settings that give these limits from the defaults, as `NAME=VALUE` (for passing
+    /// them on to another invocation, such as the tasks of a Slurm job array).
+    pub fn settings(&self) -> Vec<String> {
+        let d = Self::DEFAULT;
+        let mut out = Vec::new();
+        if let Some(b) = self.input_bytes {
+            out.push(format!("input-bytes={b}"));
+        }
+        if self.cases != d.cases {
+            out.push(format!("cases={}", self.cases));
+        }
+        if self.memory != d.memory {
+            out.push(format!("memory={}", self.memory));
+        }
+        if self.vertices != d.vertices {
+            out.push(format!("vertices={}", self.vertices));
+        }
+        if self.re_factor != d.re_factor {
+            out.push(format!("re-factor={}", self.re_factor));
+        }
+        out
     }
 }
 
@@ -46,6 +97,14 @@ impl Default for Limits {
 pub enum LimitSetting {
     /// `input-bytes=BYTES`.
     InputBytes(u64),
+    /// `cases=N`.
+    Cases(u64),
+    /// `memory=BYTES`.
+    Memory(u64),
+    /// `vertices=N`.
+    Vertices(u64),
+    /// `re-factor=R`.
+    ReFactor(f64),
 }
 
 /// A `--limit` setting that cannot be used.
@@ -80,19 +139,31 @@ impl std::str::FromStr for LimitSetting {
                 valid_names()
             )));
         };
-        match name.trim() {
-            "input-bytes" => value
+        let count = |what: &str| {
+            value
                 .trim()
                 .parse::<u64>()
                 .ok()
                 .filter(|&b| b > 0)
-                .map(Self::InputBytes)
                 .ok_or_else(|| {
                     err(format!(
-                        "`{value}` is not a byte count; give a whole number from 1 to {}",
+                        "`{value}` is not {what}; give a whole number from 1 to {}",
                         u64::MAX
                     ))
-                }),
+                })
+        };
+        match name.trim() {
+            "input-bytes" => count("a byte count").map(Self::InputBytes),
+            "cases" => count("a case count").map(Self::Cases),
+            "memory" => count("a byte count").map(Self::Memory),
+            "vertices" => count("a vertex count").map(Self::Vertices),
+            "re-factor" => value
+                .trim()
+                .parse::<f64>()
+                .ok()
+                .filter(|r| r.is_finite() && *r > 1.0)
+                .map(Self::ReFactor)
+                .ok_or_else(|| err(format!("`{value}` is not a number above 1"))),
             other => Err(err(format!(
                 "unknown limit `{other}`; valid names: {}",
                 valid_names()

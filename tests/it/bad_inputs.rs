@@ -152,6 +152,24 @@ fn with_solution(expr: &str) -> Vec<u8> {
         .into_bytes()
 }
 
+/// A manifest whose one problem is a star-shaped polygon of `vertices` vertices.
+fn polygon(vertices: usize, boundary: &str) -> Vec<u8> {
+    let points: Vec<String> = (0..vertices)
+        .map(|k| {
+            let t = std::f64::consts::TAU * k as f64 / vertices as f64;
+            let r = 1.0 + 0.1 * (7.0 * t).cos();
+            format!("[{:.15}, {:.15}]", r * t.cos(), r * t.sin())
+        })
+        .collect();
+    format!(
+        "[experiment]\nname = \"poly\"\n[[problem]]\nname = \"p\"\n\
+         shape = {{ kind = \"polygon\", vertices = [{}] }}\n[particles]\nn = [9]\n\
+         [[method]]\nboundary = \"{boundary}\"\ninterior = \"mps\"\n",
+        points.join(", ")
+    )
+    .into_bytes()
+}
+
 /// Makes the input of a `generate` case in `work`; returns the path to pass as `{input}`.
 fn generate(kind: &str, work: &Path) -> PathBuf {
     match kind {
@@ -200,6 +218,11 @@ fn generate(kind: &str, work: &Path) -> PathBuf {
             let expr = format!("{}x{}", "(".repeat(50_000), ")".repeat(50_000));
             write(work, "deep.toml", with_solution(&expr))
         }
+        // A wobbly polygon of 10^4 (or 10^5) vertices with a misspelt boundary plugin.
+        "polygon-10k-misspelt" => write(work, "p.toml", polygon(10_000, "vmp")),
+        "polygon-100k-misspelt" => write(work, "p.toml", polygon(100_000, "vmp")),
+        "polygon-10k" => write(work, "p.toml", polygon(10_000, "vpm")),
+        "polygon-100k" => write(work, "p.toml", polygon(100_000, "vpm")),
         "run-log" => small_set(work).join("runs.mcap"),
         "flipped-log" => {
             let set = small_set(work);

@@ -135,8 +135,8 @@ fn unsupported_problems_are_skipped_with_the_reason() {
     assert!(r.l2.is_none() && records[0].1.is_none());
 }
 
-/// One `vpm`/`mps` case on the paper's box with `solution`.
-fn run_box(solution: &str) -> bcbench_harness::RunRecord {
+/// The error of the Dirichlet box manifest with `solution`, which must be refused.
+fn refused_box(solution: &str) -> String {
     let registry = registry();
     let text = box_manifest("[11]", "", &methods(&[("vpm", "mps")]))
         .replace(
@@ -144,43 +144,29 @@ fn run_box(solution: &str) -> bcbench_harness::RunRecord {
             &format!("solution = {solution}"),
         )
         .replace("bc = \"neumann\"", "bc = \"dirichlet\"");
-    let cases = manifest(&text, &registry).cases();
-    run_cases(&cases, &registry, &RunOptions::default())
-        .remove(0)
-        .0
+    bcbench_harness::Manifest::parse(std::path::Path::new("box.toml"), &text, &registry)
+        .expect_err(solution)
+        .to_string()
 }
 
 #[test]
-fn errors_that_mean_nothing_fail_the_case() {
-    for solution in [
-        "{ expression = \"0\" }",
-        "{ expression = \"x-x\" }",
-        "{ kind = \"taylor-green\", rho = 0 }",
-    ] {
-        let r = run_box(solution);
-        assert_eq!(r.status, Status::Failed, "{solution}: {}", r.message);
-        assert!(
-            r.message.contains("zero at every one of the") && r.message.contains("undefined"),
-            "{solution}: {}",
-            r.message
-        );
-        assert!(r.l2.is_none(), "{solution}");
+fn solutions_whose_errors_mean_nothing_are_refused_by_the_manifest() {
+    // Zero everywhere: relative errors are undefined (the runner also fails such a case,
+    // for solutions that reach it another way).
+    for solution in ["{ expression = \"0\" }", "{ expression = \"x-x\" }"] {
+        let e = refused_box(solution);
+        assert!(e.contains("the solution is zero at all"), "{solution}: {e}");
     }
+    let e = refused_box("{ kind = \"taylor-green\", rho = 0 }");
+    assert!(e.contains("rho must be positive, got 0"), "{e}");
 }
 
 #[test]
-fn a_pole_at_a_particle_is_named_instead_of_a_matrix_row() {
-    // x = π is lattice column 5 of 11 on [0, 2π], and a boundary sample at that spacing; the
-    // coarser check of the manifest misses it.
-    let r = run_box("{ expression = \"1/(x-3.141592653589793)\" }");
-    assert_eq!(r.status, Status::Failed, "{}", r.message);
-    assert!(
-        r.message
-            .contains("p = inf at (3.141592653589793, 0), a boundary point of piece 0"),
-        "{}",
-        r.message
-    );
-    assert!(!r.message.contains("row"), "{}", r.message);
+fn a_pole_at_a_particle_is_refused_by_the_manifest() {
+    // x = π is lattice column 5 of 11 on [0, 2π] and a boundary sample at that spacing.
+    let e = refused_box("{ expression = \"1/(x-3.141592653589793)\" }");
+    assert!(e.contains("`problem[0].solution`"), "{e}");
+    assert!(e.contains("3.141592653589793") || e.contains("pole"), "{e}");
 }
 
 #[test]

@@ -167,3 +167,149 @@ proptest! {
         }
     }
 }
+
+/// Hostile strings for the values `bcbench slurm` writes into its scripts.
+const HOSTILE: [&str; 28] = [
+    "plain",
+    "with space",
+    "new\nline",
+    "new\nline\n#SBATCH --array=1-9",
+    "cr\rhere",
+    "nul\0here",
+    "tab\there",
+    "esc\u{1b}[31m",
+    "del\u{7f}",
+    "next-line\u{85}",
+    "quote'single",
+    "quote\"double",
+    "$(touch /tmp/pwned)",
+    "`touch /tmp/pwned`",
+    "${HOME}",
+    "100%",
+    "%a%j%%",
+    "back\\slash",
+    "semi;colon && echo",
+    "#hash",
+    "",
+    "--dash",
+    "ünïcödé",
+    "*glob?[x]",
+    "a,b",
+    "1:00:00",
+    "2-12:00:00",
+    "UNLIMITED",
+];
+
+/// The `#SBATCH` option names of a script, in order, and its line count.
+fn shape_of(script: &str) -> (Vec<String>, usize) {
+    let names = script
+        .lines()
+        .skip_while(|l| !l.starts_with("#SBATCH"))
+        .take_while(|l| l.starts_with("#SBATCH"))
+        .map(|l| l.split('=').next().unwrap_or("").to_string())
+        .collect();
+    (names, script.lines().count())
+}
+
+/// Every hostile string in every value of the Slurm scripts is either refused with a message
+/// naming the value, or gives scripts that `bash -n` accepts with the template's `#SBATCH`
+/// block and line count.
+#[test]
+fn hostile_strings_never_change_the_shape_of_slurm_scripts() {
+    use bcbench_harness::{SlurmOptions, slurm_scripts};
+    let base = SlurmOptions {
+        binary: "/opt/bcbench/bin/bcbench".into(),
+        manifest: "/data/small.toml".into(),
+        experiment: "small".into(),
+        tasks: 4,
+        parallel: Some(2),
+        partition: Some("debug".into()),
+        time: Some("0:10:00".into()),
+        out: "/data/results/small".into(),
+        cache: "/data/results/cache".into(),
+        limits: Vec::new(),
+    };
+    let template = slurm_scripts(&base).expect("the template's values are valid");
+    let shapes = |s: &bcbench_harness::SlurmScripts| {
+        [shape_of(&s.array), shape_of(&s.merge), shape_of(&s.submit)]
+    };
+    let expected = shapes(&template);
+    let dir = crate::common::scratch("slurm-fuzz");
+    let (mut refused, mut accepted) = (0, 0);
+    for s in HOSTILE {
+        let path = std::path::PathBuf::from(format!("/data/x/{s}"));
+        let variants: [(&str, SlurmOptions); 5] = [
+            (
+                "the manifest",
+                SlurmOptions {
+                    manifest: path.clone(),
+                    ..base.clone()
+                },
+            ),
+            (
+                "the output directory",
+                SlurmOptions {
+                    out: path.clone(),
+                    ..base.clone()
+                },
+            ),
+            (
+                "the cache directory",
+                SlurmOptions {
+                    cache: path.clone(),
+                    ..base.clone()
+                },
+            ),
+            (
+                "--partition",
+                SlurmOptions {
+                    partition: Some(s.into()),
+                    ..base.clone()
+                },
+            ),
+            (
+                "--time",
+                SlurmOptions {
+                    time: Some(s.into()),
+                    ..base.clone()
+                },
+            ),
+        ];
+        for (what, o) in variants {
+            match slurm_scripts(&o) {
+                Err(e) => {
+                    let text = e.to_string();
+                    assert!(text.starts_with(what), "{what} {s:?}: {text}");
+                    refused += 1;
+                }
+                Ok(scripts) => {
+                    assert_eq!(shapes(&scripts), expected, "{what} = {s:?}");
+                    for (name, text) in [
+                        ("array", &scripts.array),
+                        ("merge", &scripts.merge),
+                        ("submit", &scripts.submit),
+                    ] {
+                        let file = dir.join(format!("{name}.sh"));
+                        std::fs::write(&file, text).unwrap();
+                        let check = std::process::Command::new("bash")
+                            .arg("-n")
+                            .arg(&file)
+                            .output()
+                            .expect("bash runs");
+                        assert!(
+                            check.status.success(),
+                            "{what} = {s:?}: bash -n {name}: {}\n{text}",
+                            String::from_utf8_lossy(&check.stderr)
+                        );
+                    }
+                    accepted += 1;
+                }
+            }
+        }
+    }
+    // Both outcomes occur: the corpus is not all refused.
+    assert!(
+        refused > 20 && accepted > 40,
+        "{refused} refused, {accepted} accepted"
+    );
+}

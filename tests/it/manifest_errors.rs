@@ -127,7 +127,7 @@ fn too_few_nodes_is_rejected_where_written() {
         "[21, 2]",
         "",
         "2]",
-        &["`particles.n[1]`", "n = 2 is too small", "at least 3"],
+        &["`particles.n[1]`", "n = 2 is too small", "at least 5"],
     );
 }
 

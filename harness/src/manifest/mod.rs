@@ -53,7 +53,9 @@ use crate::registry::BuildError;
 use crate::{Case, MethodSpec, ParticleSpec, PluginKind, ProblemSpec, Registry, Resolution};
 
 mod particles;
+mod pole;
 mod problem;
+mod size;
 mod solver;
 
 use particles::particles;
@@ -174,6 +176,19 @@ impl Manifest {
         ])?;
         let experiment = experiment(&root)?;
         let default_solver = solver(&root, bcbench_core::Solver::Lu)?;
+        // The methods first: a misspelt plugin name is reported before any geometry is built.
+        let methods_node = root.require("method", "one or more [[method]] tables")?;
+        let mut methods: Vec<Arc<MethodSpec>> = Vec::new();
+        for node in tables(&methods_node, "[[method]]")? {
+            let m = method(&node, registry, default_solver)?;
+            if methods.iter().any(|q| q.label == m.label) {
+                return Err(node.error(format!(
+                    "method label `{}` is used twice; give this method a distinct `label`",
+                    m.label
+                )));
+            }
+            methods.push(Arc::new(m));
+        }
         let problems_node = root.require("problem", "one or more [[problem]] tables")?;
         let mut problems: Vec<Arc<ProblemSpec>> = Vec::new();
         for node in tables(&problems_node, "[[problem]]")? {
@@ -188,19 +203,7 @@ impl Manifest {
         }
         let particles_node = root.require("particles", "a [particles] table with `n` or `dr`")?;
         let lattice = particles(&particles_node, &problems)?;
-        let methods_node = root.require("method", "one or more [[method]] tables")?;
-        let mut methods: Vec<Arc<MethodSpec>> = Vec::new();
-        for node in tables(&methods_node, "[[method]]")? {
-            let m = method(&node, registry, default_solver)?;
-            if methods.iter().any(|q| q.label == m.label) {
-                return Err(node.error(format!(
-                    "method label `{}` is used twice; give this method a distinct `label`",
-                    m.label
-                )));
-            }
-            methods.push(Arc::new(m));
-        }
-        Ok(Self {
+        let manifest = Self {
             file: file.to_path_buf(),
             experiment,
             problems,
@@ -210,7 +213,9 @@ impl Manifest {
             offsets: lattice.offsets,
             seeds: lattice.seeds,
             methods,
-        })
+        };
+        size::check(&manifest, &particles_node)?;
+        Ok(manifest)
     }
 
     /// Every case: problems × resolutions × layouts × offsets × seeds × methods, in that

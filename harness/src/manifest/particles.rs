@@ -5,8 +5,12 @@ use std::sync::Arc;
 
 use bcbench_core::{Layout, MAX_OFFSET, Particles, SplitMix64};
 
-use crate::document::{Node, list};
+use crate::document::{Node, list, number};
 use crate::{ManifestError, ParticleSpec, ProblemSpec, Resolution};
+
+/// The fewest lattice sites across a problem, each way: 5 leave 3 × 3 fluid particles on a
+/// square.
+pub(super) const MIN_SITES_ACROSS: usize = 5;
 
 /// What the `[particles]` table expands to.
 pub(super) struct ParticleTables {
@@ -50,9 +54,11 @@ pub(super) fn particles(
             let mut out = Vec::new();
             for item in &items {
                 let v = item.as_integer(i64::MIN, i64::MAX)?;
-                if v < 3 {
+                if v < MIN_SITES_ACROSS as i64 {
                     return Err(item.error(format!(
-                        "n = {v} is too small: at least 3 nodes across are needed"
+                        "n = {v} is too small: at least {MIN_SITES_ACROSS} nodes across are \
+                         needed (n = 3 leaves one fluid particle, whose error is zero whatever \
+                         the method)"
                     )));
                 }
                 let r = Resolution::Nodes(v as usize);
@@ -67,10 +73,10 @@ pub(super) fn particles(
             for item in &items {
                 let v = item.as_number()?;
                 if v <= 0.0 {
-                    return Err(item.error(format!("dr must be positive, got {v}")));
+                    return Err(item.error(format!("dr must be positive, got {}", number(v))));
                 }
                 let r = Resolution::Spacing(v);
-                fits(item, &format!("dr = {v:e}"), r, problems)?;
+                fits(item, &format!("dr = {}", number(v)), r, problems)?;
                 out.push(r);
             }
             out
@@ -90,7 +96,18 @@ pub(super) fn particles(
             return Err(v.error(format!(
                 "re_factor must exceed 1 (r_e = re_factor·dr must reach the nearest lattice \
                  neighbours), got {}",
-                spec.re_factor
+                number(spec.re_factor)
+            )));
+        }
+        let most = crate::limits().re_factor;
+        if spec.re_factor > most {
+            return Err(v.error(format!(
+                "re_factor = {} is above the limit of {}: a particle would have about {:.0e} \
+                 neighbours and the walls as many layers of particles (the paper uses 2.1); \
+                 raise the limit with `--limit re-factor=R` if this is meant",
+                number(spec.re_factor),
+                number(most),
+                std::f64::consts::PI * spec.re_factor * spec.re_factor
             )));
         }
     }
@@ -99,7 +116,7 @@ pub(super) fn particles(
         if !(0.0..1.0).contains(&spec.clearance) {
             return Err(v.error(format!(
                 "clearance must lie in [0, 1) (in units of dr), got {}",
-                spec.clearance
+                number(spec.clearance)
             )));
         }
     }
@@ -108,13 +125,14 @@ pub(super) fn particles(
         if spec.noise < 0.0 {
             return Err(v.error(format!(
                 "noise must be >= 0 (a radius in units of dr), got {}",
-                spec.noise
+                number(spec.noise)
             )));
         }
         if spec.noise > 0.0 && spec.noise >= spec.clearance {
             return Err(v.error(format!(
                 "noise = {} must stay below clearance = {} so that no particle leaves the domain",
-                spec.noise, spec.clearance
+                number(spec.noise),
+                number(spec.clearance)
             )));
         }
     }
@@ -204,15 +222,30 @@ fn offsets(node: &Node<'_, '_>) -> Result<Vec<[f64; 2]>, ManifestError> {
             if slot.is_nan() || slot.abs() > MAX_OFFSET {
                 return Err(item.error(format!(
                     "an offset component must lie in [-{MAX_OFFSET}, {MAX_OFFSET}] (units of \
-                     dr), got {slot}"
+                     dr), got {}",
+                    number(*slot)
                 )));
             }
         }
-        if out
-            .iter()
-            .any(|p| p[0].to_bits() == o[0].to_bits() && p[1].to_bits() == o[1].to_bits())
-        {
-            return Err(pair.error(format!("offset {o:?} is listed twice")));
+        // The lattice is periodic in the offset: [1, 1] and [-1, -1] give the lattice of
+        // [0, 0].
+        let key = |p: [f64; 2]| p.map(|c| (c.rem_euclid(1.0) % 1.0 + 0.0).to_bits());
+        if let Some(p) = out.iter().find(|p| key(**p) == key(o)) {
+            let same = if p == &o {
+                "is listed twice".to_string()
+            } else {
+                format!(
+                    "gives the same lattice as the offset [{}, {}] listed before it (the \
+                     lattice repeats every whole spacing); drop one",
+                    number(p[0]),
+                    number(p[1])
+                )
+            };
+            return Err(pair.error(format!(
+                "offset [{}, {}] {same}",
+                number(o[0]),
+                number(o[1])
+            )));
         }
         out.push(o);
     }
@@ -234,8 +267,19 @@ fn fits(
         let size = resolution
             .spacing(&domain)
             .and_then(|dr| Particles::lattice_size(&domain, dr));
-        if let Err(e) = size {
-            return Err(item.error(format!("{what} is unusable on problem `{}`: {e}", p.name)));
+        match size {
+            Err(e) => {
+                return Err(item.error(format!("{what} is unusable on problem `{}`: {e}", p.name)));
+            }
+            Ok((columns, rows)) if columns.min(rows) < MIN_SITES_ACROSS => {
+                return Err(item.error(format!(
+                    "{what} gives a lattice of {columns} × {rows} sites on problem `{}`: at \
+                     least {MIN_SITES_ACROSS} are needed each way (fewer leave a fluid particle \
+                     or two, whose error is zero whatever the method); use a finer resolution",
+                    p.name
+                )));
+            }
+            Ok(_) => {}
         }
     }
     Ok(())

@@ -2,7 +2,7 @@
 
 use bcbench_core::ConditionKind;
 
-use crate::document::{Node, list};
+use crate::document::{Node, list, number};
 use crate::{ManifestError, ProblemSpec, ShapeSpec, SolutionSpec};
 
 pub(super) fn problem(node: &Node<'_, '_>) -> Result<ProblemSpec, ManifestError> {
@@ -41,16 +41,21 @@ pub(super) fn problem(node: &Node<'_, '_>) -> Result<ProblemSpec, ManifestError>
         );
         return Err(bc_node.map_or_else(|| t.error(msg.clone()), |b| b.error(msg.clone())));
     }
-    // A singularity on the boundary (`1/x` on a wall at x = 0) is refused here; one at a
-    // lattice point inside is found when the case runs.
+    // A singularity on the boundary (`1/x` on a wall at x = 0) is refused by the boundary
+    // samples, one inside by the search for poles (see `pole`).
     let at_solution = || t.get("solution").unwrap_or_else(|| node.clone());
     let exact = solution
         .build()
         .map_err(|e| at_solution().error(e.to_string()))?;
     let spacing = domain.scale() / 64.0;
-    bcbench_core::Problem::new(domain, exact, bc.clone())
-        .and_then(|p| p.check_solution(&[], spacing))
+    let built = bcbench_core::Problem::new(domain, exact, bc.clone())
         .map_err(|e| at_solution().error(e.to_string()))?;
+    built
+        .check_solution(&[], spacing)
+        .map_err(|e| at_solution().error(e.to_string()))?;
+    if let Some(finding) = super::pole::find(&built.domain, &*built.solution) {
+        return Err(at_solution().error(finding.to_string()));
+    }
     Ok(ProblemSpec {
         name,
         shape,
@@ -115,6 +120,14 @@ fn shape(node: &Node<'_, '_>) -> Result<ShapeSpec, ManifestError> {
                     items.len()
                 )));
             }
+            let most = crate::limits().vertices;
+            if items.len() as u64 > most {
+                return Err(v.error(format!(
+                    "the polygon has {} vertices, over the limit of {most}; simplify it, or \
+                     raise the limit with `--limit vertices=N`",
+                    items.len()
+                )));
+            }
             ShapeSpec::Polygon {
                 vertices: items.iter().map(point).collect::<Result<_, _>>()?,
             }
@@ -166,9 +179,26 @@ fn solution(node: &Node<'_, '_>) -> Result<SolutionSpec, ManifestError> {
     else {
         unreachable!("the default solution is Taylor-Green")
     };
-    for (key, slot) in [("rho", &mut rho), ("nu", &mut nu), ("t", &mut time)] {
+    for (key, slot, positive) in [
+        ("rho", &mut rho, true),
+        ("nu", &mut nu, false),
+        ("t", &mut time, false),
+    ] {
         if let Some(v) = t.get(key) {
             *slot = v.as_number()?;
+            let valid = if positive { *slot > 0.0 } else { *slot >= 0.0 };
+            if !valid {
+                return Err(v.error(format!(
+                    "{key} must be {}, got {}: {}",
+                    if positive { "positive" } else { ">= 0" },
+                    number(*slot),
+                    match key {
+                        "rho" => "the density scales the pressure (rho = 0 makes it zero)",
+                        "nu" => "a kinematic viscosity",
+                        _ => "a time",
+                    }
+                )));
+            }
         }
     }
     Ok(SolutionSpec::TaylorGreen { rho, nu, t: time })

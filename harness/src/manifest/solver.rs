@@ -8,14 +8,14 @@
 //! preconditioner = "amg"                     # or "ilu0", "jacobi", "none"
 //! rtol = 1e-10                               # stop at ‖f − Ax‖₂ ≤ rtol ‖f‖₂
 //! max_iter = 2000                            # more is a failed run
-//! restart = 50                               # GMRES restart length
+//! restart = 50                               # GMRES restart length (not with bicgstab)
 //! ```
 //!
 //! A `[[method]]`'s `solver_params` keys override the manifest-wide ones, key by key.
 
 use bcbench_core::{IterativeParams, KrylovMethod, Preconditioner, Solver};
 
-use crate::document::{Node, TableNode, list};
+use crate::document::{Node, TableNode, list, number};
 use crate::manifest::ManifestError;
 
 /// The keys of a `solver_params` table.
@@ -77,7 +77,8 @@ pub(crate) fn solver(table: &TableNode<'_, '_>, default: Solver) -> Result<Solve
         let v = n.as_number()?;
         if !(v > 0.0 && v < 1.0) {
             return Err(n.error(format!(
-                "rtol must lie strictly between 0 and 1 (such as 1e-10), got {v}"
+                "rtol must lie strictly between 0 and 1 (such as 1e-10), got {}",
+                number(v)
             )));
         }
         p.rtol = v;
@@ -87,6 +88,16 @@ pub(crate) fn solver(table: &TableNode<'_, '_>, default: Solver) -> Result<Solve
     }
     if let Some(n) = t.get("restart") {
         p.restart = n.as_integer(1, 1000)? as usize;
+    }
+    // BiCGSTAB does not restart: a restart length given with it would be silently ignored.
+    // (A manifest-wide restart for the GMRES methods, with one method switched to BiCGSTAB,
+    // is fine.)
+    if let (Some(n), KrylovMethod::Bicgstab) = (t.get("restart"), p.method) {
+        return Err(n.error(format!(
+            "`restart` applies to GMRES only, and the method here is `bicgstab`, which does not \
+             restart; drop `restart` or use `method = \"gmres\"` (got restart = {})",
+            p.restart
+        )));
     }
     Ok(Solver::Iterative(p))
 }

@@ -226,6 +226,22 @@ pub enum GeometryError {
         /// Second piece.
         b: usize,
     },
+    /// Two pieces come closer than the contact tolerance without touching: a sliver.
+    #[error(
+        "the shape is too thin: pieces {a} and {b} come within {gap:.3e} of each other without \
+         touching, closer than the contact tolerance {tolerance:.3e} (1e-9 of the perimeter); \
+         widen the shape there"
+    )]
+    TooThin {
+        /// First piece.
+        a: usize,
+        /// Second piece.
+        b: usize,
+        /// Their distance.
+        gap: f64,
+        /// The contact tolerance.
+        tolerance: f64,
+    },
     /// A shape parameter is out of range.
     #[error("invalid shape parameter: {0}")]
     Shape(String),

@@ -5,6 +5,10 @@
 //! `1e-9 P`, two pieces count as touching when they come within `1e-9 P` of each other, and a
 //! contact of two adjacent pieces is allowed only within `1e-6 P` of their shared vertex (a
 //! crossing at a shallow vertex is computed with a round-off error of order `ε / angle`).
+//! Pieces within the contact distance that do not touch (farther apart than `1e-14 P`) make
+//! a sliver, reported as such rather than as a self-intersection. Only pairs of pieces whose
+//! bounding boxes overlap are compared (a sweep), so a chain of 10⁵ pieces is checked in
+//! well under a second.
 
 use std::f64::consts::{PI, TAU};
 
@@ -15,6 +19,9 @@ use crate::{GeometryError, Vec2};
 pub(crate) const CLOSURE_REL: f64 = 1e-9;
 /// Distance below which two pieces touch, relative to the perimeter.
 const CONTACT_REL: f64 = 1e-9;
+/// Distance below which two pieces within the contact tolerance count as touching (a
+/// crossing computed with round-off) rather than as a sliver, relative to the perimeter.
+const TOUCH_REL: f64 = 1e-14;
 /// Radius around a shared vertex where adjacent pieces may touch, relative to the perimeter.
 const VERTEX_REL: f64 = 1e-6;
 /// A piece shorter than this (relative to the perimeter) has zero length.
@@ -102,27 +109,71 @@ pub(crate) fn check_chain(pieces: &[Piece]) -> Result<f64, GeometryError> {
     Ok(perimeter)
 }
 
-/// Rejects pairs of pieces that touch anywhere but at a shared vertex.
+/// The pairs `(i, j)`, `i < j`, of pieces whose bounding boxes, grown by `tol`, overlap, in
+/// ascending order: a sweep along x over the boxes sorted by their left edge, O(n log n + k)
+/// for k pairs (a few per piece for a simple boundary, where the quadratic loop over all
+/// pairs took 11 s for 10⁴ vertices).
+fn candidate_pairs(pieces: &[Piece], tol: f64) -> Vec<(usize, usize)> {
+    let boxes: Vec<(Vec2, Vec2)> = pieces
+        .iter()
+        .map(|p| {
+            let (lo, hi) = p.bbox();
+            (
+                Vec2::new(lo.x - tol, lo.y - tol),
+                Vec2::new(hi.x + tol, hi.y + tol),
+            )
+        })
+        .collect();
+    let mut order: Vec<usize> = (0..pieces.len()).collect();
+    order.sort_by(|&a, &b| boxes[a].0.x.total_cmp(&boxes[b].0.x).then(a.cmp(&b)));
+    let mut pairs = Vec::new();
+    let mut active: Vec<usize> = Vec::new();
+    for &i in &order {
+        let (lo, hi) = boxes[i];
+        active.retain(|&j| boxes[j].1.x >= lo.x);
+        for &j in &active {
+            if boxes[j].0.y <= hi.y && lo.y <= boxes[j].1.y {
+                pairs.push((i.min(j), i.max(j)));
+            }
+        }
+        active.push(i);
+    }
+    pairs.sort_unstable();
+    pairs
+}
+
+/// Rejects pairs of pieces that touch anywhere but at a shared vertex: a crossing or a
+/// contact is [`GeometryError::SelfIntersecting`], two pieces that only come closer than the
+/// contact tolerance (a sliver) [`GeometryError::TooThin`].
 fn check_contacts(pieces: &[Piece], perimeter: f64) -> Result<(), GeometryError> {
     let n = pieces.len();
     let tol = CONTACT_REL * perimeter;
     let near_vertex = VERTEX_REL * perimeter;
-    for i in 0..n {
-        for j in i + 1..n {
-            // The vertices the two pieces share, if adjacent in the cycle.
-            let mut shared = Vec::new();
-            if j == i + 1 {
-                shared.push(pieces[j].start());
+    for (i, j) in candidate_pairs(pieces, tol) {
+        // The vertices the two pieces share, if adjacent in the cycle.
+        let mut shared = Vec::new();
+        if j == i + 1 {
+            shared.push(pieces[j].start());
+        }
+        if (j + 1) % n == i {
+            shared.push(pieces[i].start());
+        }
+        let gap = contact_points(&pieces[i], &pieces[j], tol)
+            .into_iter()
+            .filter(|p| shared.iter().all(|v| (p - v).norm() > near_vertex))
+            .map(|x| pieces[i].closest(x).2.max(pieces[j].closest(x).2))
+            .reduce(f64::min);
+        match gap {
+            Some(gap) if gap > TOUCH_REL * perimeter => {
+                return Err(GeometryError::TooThin {
+                    a: i,
+                    b: j,
+                    gap,
+                    tolerance: tol,
+                });
             }
-            if (j + 1) % n == i {
-                shared.push(pieces[i].start());
-            }
-            let stray = contact_points(&pieces[i], &pieces[j], tol)
-                .into_iter()
-                .any(|p| shared.iter().all(|v| (p - v).norm() > near_vertex));
-            if stray {
-                return Err(GeometryError::SelfIntersecting { a: i, b: j });
-            }
+            Some(_) => return Err(GeometryError::SelfIntersecting { a: i, b: j }),
+            None => {}
         }
     }
     Ok(())
@@ -397,5 +448,57 @@ mod tests {
             p[4] = floor((1.25 - gap * gap) / (2.0 - 2.0 * gap));
             assert_eq!(check_chain(&p).is_ok(), ok, "gap {gap}");
         }
+    }
+
+    #[test]
+    fn slivers_are_too_thin_not_self_intersecting() {
+        let p = chain(&[(0.0, 0.0), (1.0, 0.0), (0.5, 1e-10)]);
+        let e = check_chain(&p).unwrap_err();
+        assert!(
+            matches!(e, GeometryError::TooThin { gap, .. } if (gap - 1e-10).abs() < 1e-12),
+            "{e:?}"
+        );
+        assert!(e.to_string().contains("too thin"), "{e}");
+    }
+
+    #[test]
+    fn the_sweep_keeps_every_pair_whose_boxes_overlap() {
+        // A wobbly 300-gon: compare with the pairs of the quadratic loop.
+        let points: Vec<(f64, f64)> = (0..300)
+            .map(|k| {
+                let t = TAU * k as f64 / 300.0;
+                let r = 1.0 + 0.3 * (7.0 * t).cos();
+                (r * t.cos(), r * t.sin())
+            })
+            .collect();
+        let p = chain(&points);
+        let tol = 1e-3;
+        let mut all = Vec::new();
+        for i in 0..p.len() {
+            for j in i + 1..p.len() {
+                let ((a, b), (c, d)) = (p[i].bbox(), p[j].bbox());
+                if a.x <= d.x + 2.0 * tol
+                    && c.x <= b.x + 2.0 * tol
+                    && a.y <= d.y + 2.0 * tol
+                    && c.y <= b.y + 2.0 * tol
+                {
+                    all.push((i, j));
+                }
+            }
+        }
+        assert_eq!(candidate_pairs(&p, tol), all);
+        assert!(check_chain(&p).is_ok());
+    }
+
+    #[test]
+    fn a_chain_of_a_hundred_thousand_pieces_is_checked() {
+        let points: Vec<(f64, f64)> = (0..100_000)
+            .map(|k| {
+                let t = TAU * k as f64 / 100_000.0;
+                let r = 1.0 + 0.1 * (7.0 * t).cos();
+                (r * t.cos(), r * t.sin())
+            })
+            .collect();
+        assert!(check_chain(&chain(&points)).is_ok());
     }
 }
