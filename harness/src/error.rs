@@ -2,7 +2,7 @@
 
 use crate::{
     CompareError, GatesError, ManifestError, MergeError, OutDirError, OutputError, PruneError,
-    RegistryError, TagError, VtkError,
+    RegistryError, SlurmError, TagError, VtkError,
 };
 
 /// Everything that stops a harness command (a failing case does not: it is recorded).
@@ -30,6 +30,9 @@ pub enum Error {
     /// output set read back is incomplete or mixed.
     #[error(transparent)]
     OutDir(#[from] OutDirError),
+    /// The Slurm scripts cannot be generated (an unsafe value) or written.
+    #[error("slurm: {0}")]
+    Slurm(#[from] SlurmError),
     /// The result cache cannot be pruned.
     #[error(transparent)]
     Prune(#[from] PruneError),
