@@ -92,8 +92,8 @@ pub enum Command {
         #[arg(long, value_name = "N", value_parser = clap::value_parser!(u16).range(1..))]
         threads: Option<u16>,
     },
-    /// Rebuild the tables, figures and paper/REPRODUCTION.md from the stored run logs, without
-    /// solving anything.
+    /// Rebuild the tables, figures and paper/REPRODUCTION.md with its pages (and with --html
+    /// the site paper/site) from the stored run logs, without solving anything.
     Report {
         /// Where to read and write.
         #[command(flatten)]
@@ -163,6 +163,9 @@ pub struct ReproduceDirs {
     /// Directory of the report.
     #[arg(long, value_name = "DIR", default_value = "paper")]
     pub paper: PathBuf,
+    /// Also write the report as a static site, DIR/site/index.html (no server, no network).
+    #[arg(long)]
+    pub html: bool,
 }
 
 impl ReproduceDirs {
@@ -174,6 +177,7 @@ impl ReproduceDirs {
             paper: self.paper.clone(),
             cache,
             threads: None,
+            html: self.html,
         }
     }
 }

@@ -13,7 +13,7 @@ use bcbench_harness::{Registry, RegistryError};
 pub use cli::{CacheAction, Cli, Command, execute};
 pub use reproduce::{
     EXPERIMENTS, REVIEWER_EXPERIMENTS, ReportFiles, ReproduceOptions, STUDIES, assert_cached_rerun,
-    build_report, report, reproduce,
+    build_report, read_report, report, reproduce,
 };
 
 /// The code version: SHA-256 of every source file of the crates this binary is built from

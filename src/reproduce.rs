@@ -20,9 +20,11 @@ use std::time::Instant;
 
 use bcbench_harness::{
     Error, Manifest, PluginKind, Registry, RunRecord, Status, Store, progress_bar, run_experiment,
-    with_threads, write_atomic,
+    with_threads,
 };
-use bcbench_report::{FigureFile, ReportError, TableFiles};
+use bcbench_report::{
+    Doc, FigureFile, FigureLink, Report, ReportError, TableFiles, write_markdown, write_site,
+};
 use bcbench_studies::{BEYOND_EXPERIMENTS, beyond, reviewer, treatments};
 use bcbench_sun2023::{PAPER_EXPERIMENTS, Reference, Studies, draw_figures, report_tables};
 
@@ -44,6 +46,8 @@ pub struct ReproduceOptions {
     pub cache: bool,
     /// Worker threads (`None`: one per core); results do not depend on it.
     pub threads: Option<u16>,
+    /// Also write the report as a static site (`paper/site`).
+    pub html: bool,
 }
 
 impl Default for ReproduceOptions {
@@ -55,6 +59,7 @@ impl Default for ReproduceOptions {
             paper: "paper".into(),
             cache: true,
             threads: None,
+            html: false,
         }
     }
 }
@@ -71,15 +76,19 @@ pub const EXPERIMENTS: [&str; 6] = [
     BEYOND_EXPERIMENTS[2],
 ];
 
-/// The heading of the report's last part, the studies the paper does not make; each study
-/// module writes its own subsections under it.
-const BEYOND_HEADING: &str = "## 8. Beyond the paper\n\n";
+/// The title of the report's last part, the studies the paper does not make; each study
+/// module writes its own sections in it.
+const BEYOND_TITLE: &str = "8. Beyond the paper";
 
 /// What [`build_report`] wrote.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ReportFiles {
-    /// `REPRODUCTION.md`.
+    /// The index, `REPRODUCTION.md`.
     pub report: PathBuf,
+    /// Every Markdown page, the index first.
+    pub pages: Vec<PathBuf>,
+    /// Every page of the site (`site/*.html`, the index first), if it was asked for.
+    pub site: Vec<PathBuf>,
     /// The tables.
     pub tables: Vec<TableFiles>,
     /// The figures.
@@ -87,14 +96,17 @@ pub struct ReportFiles {
 }
 
 /// Rebuilds the report from the logs under `results` and the reference numbers in
-/// `reference`, writing everything under `paper`. `natural` gives the lattice layout each
-/// boundary treatment declares natural ([`bcbench_harness::Registry::natural_layout`]).
+/// `reference`, writing everything under `paper`: the index `REPRODUCTION.md`, the pages of
+/// its parts under `reproduction/` (the paper's claims, then the benchmark's own parts), and
+/// with `html` the same pages as a site under `site/`. `natural` gives the lattice layout
+/// each boundary treatment declares natural ([`bcbench_harness::Registry::natural_layout`]).
 pub fn build_report(
     results: &Path,
     reference: &Path,
     paper: &Path,
     code_version: &str,
     natural: &dyn Fn(&str) -> bcbench_core::Layout,
+    html: bool,
 ) -> Result<ReportFiles, ReportError> {
     let reference = Reference::load(reference)?;
     let studies = Studies::load(results)?;
@@ -116,17 +128,7 @@ pub fn build_report(
         &paper.join("figures"),
     )?;
     let cost = bcbench_studies::cost_figure(&regular, natural, &paper.join("figures"))?;
-    let link = cost.as_ref().map(|f| {
-        let rel = |p: &Path| {
-            p.strip_prefix(paper)
-                .unwrap_or(p)
-                .components()
-                .map(|c| c.as_os_str().to_string_lossy().into_owned())
-                .collect::<Vec<_>>()
-                .join("/")
-        };
-        (rel(&f.png), f.caption.clone(), rel(&f.svg))
-    });
+    let link = cost.as_ref().map(|f| FigureLink::of(f, paper));
     figures.extend(cost);
     let treatments = treatments::section(&treatment_tables, link, &regular, &noisy);
     let reviewer = Reviewer::load(results)?;
@@ -136,36 +138,42 @@ pub fn build_report(
         &reference.level("mps_vpm")?,
         &paper.join("figures"),
     )?);
-    let reviewer_text = reviewer::section(&reviewer, &studies, &reference, &figures)?;
-    let text = bcbench_sun2023::render(&bcbench_sun2023::Inputs {
+    let claims = bcbench_sun2023::render(&bcbench_sun2023::Inputs {
         studies: &studies,
         reference: &reference,
         tables: &tables,
         figures: &figures,
         paper_dir: paper,
         code_version,
-        treatments: &treatments,
     })?;
     // The part of our own studies comes last, so the paper's sections stay as they were.
-    let beyond = beyond::build(results, paper)?;
-    let mut text = text;
-    if !beyond.text.is_empty() || !reviewer_text.is_empty() {
-        text.push_str(BEYOND_HEADING);
-        text.push_str(&beyond.text);
-        if !text.ends_with("\n\n") {
-            text.push('\n');
-        }
-        text.push_str(&reviewer_text);
-    }
+    let mut beyond_doc = Doc::new("beyond", BEYOND_TITLE);
+    let beyond = beyond::build(&mut beyond_doc, results, paper)?;
+    reviewer::section(&mut beyond_doc, &reviewer, &studies, &reference, &figures)?;
+    let beyond_part = beyond_doc.finish();
     table_files.extend(beyond.tables);
     figures.extend(beyond.figures);
-    let report = paper.join("REPRODUCTION.md");
-    write_atomic(&report, text.as_bytes()).map_err(|source| ReportError::Io {
-        path: report.clone(),
-        source,
-    })?;
+    let mut parts = vec![claims.part, treatments];
+    if !beyond_part.is_empty() {
+        parts.push(beyond_part);
+    }
+    let report = Report {
+        index: "REPRODUCTION".into(),
+        pages_dir: "reproduction".into(),
+        title: claims.title,
+        intro: claims.intro,
+        parts,
+    };
+    let pages = write_markdown(&report, paper)?;
+    let site = if html {
+        write_site(&report, &paper.join("site"))?
+    } else {
+        Vec::new()
+    };
     Ok(ReportFiles {
-        report,
+        report: paper.join("REPRODUCTION.md"),
+        pages,
+        site,
         tables: table_files,
         figures,
     })
@@ -262,20 +270,46 @@ pub fn report(
         &options.paper,
         registry.code_version(),
         &|b: &str| natural.get(b).copied().unwrap_or_default(),
+        options.html,
     )?;
+    let site = files
+        .site
+        .first()
+        .map_or_else(String::new, |p| format!(", site {}", p.display()));
     writeln!(
         out,
-        "report: {} tables, {} figures, {} ({:.2} s)",
+        "report: {} tables, {} figures, {} and {} more pages{site} ({:.2} s)",
         files.tables.len(),
         files.figures.len(),
         files.report.display(),
+        files.pages.len().saturating_sub(1),
         t.elapsed().as_secs_f64()
     )?;
     Ok(())
 }
 
+/// The Markdown pages of the report under `paper`: `REPRODUCTION.md`, then every page of
+/// `reproduction/` in name order, each after a line naming it; empty where there is none.
+pub fn read_report(paper: &Path) -> String {
+    let mut files = vec![paper.join("REPRODUCTION.md")];
+    let mut pages: Vec<PathBuf> = std::fs::read_dir(paper.join("reproduction"))
+        .map(|d| d.flatten().map(|e| e.path()).collect())
+        .unwrap_or_default();
+    pages.sort();
+    files.extend(pages);
+    let mut out = String::new();
+    for f in files {
+        if let Ok(text) = std::fs::read_to_string(&f) {
+            let name = f.strip_prefix(paper).unwrap_or(&f);
+            out.push_str(&format!("<!-- {} -->\n", name.display()));
+            out.push_str(&text);
+        }
+    }
+    out
+}
+
 /// For tests of a filled cache: reproduces again, asserts that every experiment line reports
-/// no computed case and that the report reads `report` again.
+/// no computed case and that the report's pages read `report` ([`read_report`]) again.
 ///
 /// # Panics
 /// When the run fails, prints no experiment line, computes a case or rewrites another report.
@@ -289,8 +323,8 @@ pub fn assert_cached_rerun(options: &ReproduceOptions, registry: &Registry, repo
         experiments.iter().all(|l| l.contains(" 0 computed")),
         "{text}"
     );
-    let again = std::fs::read_to_string(options.paper.join("REPRODUCTION.md"))
-        .expect("the rerun writes the report");
+    let again = read_report(&options.paper);
+    assert!(!again.is_empty(), "the rerun writes the report");
     assert_eq!(report, again, "the report depends only on the logs");
 }
 
@@ -310,6 +344,7 @@ mod tests {
             paper: root.join("paper"),
             cache: true,
             threads: Some(2),
+            html: true,
         };
         let registry = crate::registry().unwrap();
         let mut out = Vec::new();
@@ -324,25 +359,55 @@ mod tests {
                 );
             }
         }
-        let report = std::fs::read_to_string(options.paper.join("REPRODUCTION.md")).unwrap();
+        let report = read_report(&options.paper);
+        // Every page is short and every link between pages resolves.
+        let mut pages = vec![options.paper.join("REPRODUCTION.md")];
+        pages.extend(
+            std::fs::read_dir(options.paper.join("reproduction"))
+                .unwrap()
+                .map(|e| e.unwrap().path()),
+        );
+        assert!(pages.len() >= 4, "{pages:?}");
+        for p in &pages {
+            let len = std::fs::metadata(p).unwrap().len() as usize;
+            assert!(
+                len < bcbench_report::MAX_PAGE_BYTES,
+                "{}: {len} bytes",
+                p.display()
+            );
+        }
+        let broken = bcbench_report::check_links(&pages).unwrap();
+        assert!(broken.is_empty(), "{broken:#?}");
+        let index = std::fs::read_to_string(&pages[0]).unwrap();
+        assert!(index.contains("| source | claim | verdict |"), "{index}");
+        assert!(index.contains("](reproduction/treatments.md)"), "{index}");
+        // The site: a page per Markdown page, the same numbers as the tables.
+        let site = options.paper.join("site");
+        assert!(site.join("index.html").is_file());
+        assert!(site.join("assets/uPlot.iife.min.js").is_file());
+        let html = std::fs::read_to_string(site.join("treatments.html")).unwrap();
+        assert!(
+            html.contains("<figure class=\"chart\""),
+            "a chart of the treatments"
+        );
         for needle in [
-            "## 1. Convergence",
-            "## 2. Irregular particles",
-            "## 3. Other boundary shapes",
-            "## 5. Errata",
+            "1. Convergence on the Neumann box",
+            "2. Irregular particles",
+            "3. Other boundary shapes",
+            "5. Errata",
             "Eqs. 27–28",
             "Does LRBP beat VPM over the 3 perturbed layouts?",
             registry.code_version(),
             "figures/fig5-convergence.png",
-            "## 7. Which wall treatment?",
+            "# 7. Which wall treatment?",
             "**The solver does not move Table 1.** Over the 9 cases",
             "- solver: `iterative:gmres+amg` (iterative runs: at most",
             "tables/treatments-mps.csv",
             "figures/fig-treatments-cost.png",
-            "## 8. Beyond the paper",
-            "### 8.1 The exact floor",
-            "### 8.2 The boundary treatment's own order",
-            "### 8.3 Where the lattice sits",
+            "# 8. Beyond the paper",
+            "8.1 The exact floor",
+            "8.2 The boundary treatment's own order",
+            "8.3 Where the lattice sits",
             "figures/beyond-placement.png",
         ] {
             assert!(report.contains(needle), "missing `{needle}` in the report");

@@ -25,6 +25,7 @@ use crate::figures::{
 };
 use crate::{RunRecord, Status};
 use bcbench_core::global_order;
+use bcbench_report::{Doc, FigureLink};
 use bcbench_report::{Table, TableFiles};
 
 /// The experiments of this section, in the order they are shown.
@@ -44,11 +45,10 @@ const PLACEMENT_RATIO: f64 = 3.0;
 /// The done-when of the placement study: the order of LRBP's median error.
 const PLACEMENT_ORDER: f64 = 1.8;
 
-/// What the studies wrote (their part of the section "Beyond the paper").
+/// What the studies wrote besides their text (their part of "Beyond the paper").
 pub struct Beyond {
-    /// The Markdown text (its subsections, without the part's heading), empty when no log
-    /// was found.
-    pub text: String,
+    /// Whether any of the three logs was found (else nothing was written).
+    pub found: bool,
     /// Its tables.
     pub tables: Vec<TableFiles>,
     /// Its figures.
@@ -86,35 +86,29 @@ fn fmt_f(v: f64) -> String {
     }
 }
 
-/// A table as the section shows it: its rows, then its notes as a list.
-fn table_text(t: &Table) -> String {
-    let mut text = t.markdown_rows();
-    text.push('\n');
-    for n in &t.notes {
-        let _ = writeln!(text, "- {n}");
-    }
-    text.push('\n');
-    text
-}
-
 impl Beyond {
-    /// Links the figure `f`, if drawn, from `text` and keeps it.
-    fn figure(&mut self, text: &mut String, f: Option<FigureFile>) {
+    /// Shows the figure `f`, if drawn, in `out` and keeps it.
+    fn figure(&mut self, out: &mut Doc, f: Option<FigureFile>) {
         if let Some(f) = f {
-            let _ = writeln!(text, "![{}](figures/{}.png)\n", f.caption, f.name);
+            out.figure(FigureLink {
+                name: f.name.clone(),
+                caption: f.caption.clone(),
+                png: format!("figures/{}.png", f.name),
+                svg: format!("figures/{}.svg", f.name),
+            });
             self.figures.push(f);
         }
     }
 }
 
-/// Builds the section from the logs under `results`, writing its tables and figures under
-/// `paper`.
-pub fn build(results: &Path, paper: &Path) -> Result<Beyond, ReportError> {
+/// Writes the part's introduction and its first three sections (8.1 to 8.3) to `out` from
+/// the logs under `results`, and their tables and figures under `paper`.
+pub fn build(out_doc: &mut Doc, results: &Path, paper: &Path) -> Result<Beyond, ReportError> {
     let floor = load(results, "exact-floor")?;
     let order = load(results, "boundary-order")?;
     let placement = load(results, "placement")?;
     let mut out = Beyond {
-        text: String::new(),
+        found: false,
         tables: Vec::new(),
         figures: Vec::new(),
     };
@@ -123,7 +117,9 @@ pub fn build(results: &Path, paper: &Path) -> Result<Beyond, ReportError> {
     }
     let tables_dir = paper.join("tables");
     let figures_dir = paper.join("figures");
-    let mut text = String::from(
+    out.found = true;
+    let text = out_doc;
+    text.push_str(
         "Studies the paper does not make. The first three answer questions its own numbers \
          cannot: how much of an error the wall treatment adds to the interior scheme's, what \
          order the wall treatment itself has, and how much its error depends on where the \
@@ -137,7 +133,7 @@ pub fn build(results: &Path, paper: &Path) -> Result<Beyond, ReportError> {
         let conv = load(results, "convergence")?.unwrap_or_default();
         let shapes = load(results, "shapes")?.unwrap_or_default();
         let t = floor_table(floor, &conv, &shapes);
-        text.push_str("### 8.1 The exact floor\n\n");
+        text.section("8.1 The exact floor");
         text.push_str(
             "The `exact` treatment continues the lattice past the wall with ghosts carrying the \
              exact solution: no wall condition is discretised, and its error is the interior \
@@ -145,12 +141,12 @@ pub fn build(results: &Path, paper: &Path) -> Result<Beyond, ReportError> {
              the triangle and the quarter disc of Section 3.3) is divided by this floor, same \
              interior and grid: a ratio near 1 means the wall adds nothing.\n\n",
         );
-        text.push_str(&table_text(&t));
+        text.table(&t);
         out.tables.push(t.write(&tables_dir)?);
     }
     if let Some(order) = &order {
         let (t, groups) = order_table(order);
-        text.push_str("### 8.2 The boundary treatment's own order\n\n");
+        text.section("8.2 The boundary treatment's own order");
         text.push_str(
             "On a regular lattice both interior Laplacians reproduce every cubic exactly (the \
              stencils are point-symmetric: the odd Taylor terms cancel and the quadratic ones \
@@ -160,14 +156,14 @@ pub fn build(results: &Path, paper: &Path) -> Result<Beyond, ReportError> {
              Vertex-centred: walls through lattice nodes (the paper's layout); cell-centred: \
              walls half a spacing outside the outermost rows.\n\n",
         );
-        text.push_str(&table_text(&t));
+        text.table(&t);
         text.push_str(&order_verdicts(&groups));
         out.tables.push(t.write(&tables_dir)?);
-        out.figure(&mut text, order_figure(&groups, &figures_dir)?);
+        out.figure(text, order_figure(&groups, &figures_dir)?);
     }
     if let Some(placement) = &placement {
         let (t, stats) = placement_table(placement);
-        text.push_str("### 8.3 Where the lattice sits\n\n");
+        text.section("8.3 Where the lattice sits");
         text.push_str(
             "The lattice is shifted by 20 seeded random offsets in [0, 1)² (units of dr, the \
              same offsets at every spacing) on the conformance battery's pentagon and on an \
@@ -175,24 +171,11 @@ pub fn build(results: &Path, paper: &Path) -> Result<Beyond, ReportError> {
              median relative L2 error over the offsets and the ratio of the largest to the \
              median; per treatment and shape, the order of the median.\n\n",
         );
-        text.push_str(&table_text(&t));
+        text.table(&t);
         text.push_str(&placement_findings(&stats));
         out.tables.push(t.write(&tables_dir)?);
-        out.figure(&mut text, placement_figure(placement, &figures_dir)?);
+        out.figure(text, placement_figure(placement, &figures_dir)?);
     }
-    text.push_str("Files of these three studies:\n\n");
-    for t in &out.tables {
-        let name = t
-            .csv
-            .file_stem()
-            .map(|s| s.to_string_lossy().into_owned())
-            .unwrap_or_default();
-        let _ = writeln!(text, "- `tables/{name}.{{csv,parquet,md}}`");
-    }
-    for f in &out.figures {
-        let _ = writeln!(text, "- `figures/{0}.png`, `figures/{0}.svg`", f.name);
-    }
-    out.text = text;
     Ok(out)
 }
 

@@ -26,6 +26,7 @@ use crate::figures::reviewer::{Curve, Lines, Panel, lines_figure};
 use crate::stats::{BOOTSTRAP_RESAMPLES, BOOTSTRAP_SEED, bootstrap_mean_ci};
 use crate::{FigureError, FigureFile, LoggedRun, RunRecord, Status};
 use crate::{ReportError, Studies, load_experiment};
+use bcbench_report::{Doc, FigureLink};
 use bcbench_sun2023::{PaperLevels, Reference, ReferenceError};
 
 /// The experiments of the reviewer's studies, run by `reproduce` after the paper's.
@@ -459,13 +460,14 @@ pub fn figures(
     Ok(out)
 }
 
-fn figure(out: &mut String, figures: &[FigureFile], name: &str) {
+fn figure(out: &mut Doc, figures: &[FigureFile], name: &str) {
     if let Some(f) = figures.iter().find(|f| f.name == name) {
-        let _ = writeln!(
-            out,
-            "![{name}](figures/{name}.png)\n\n*{}* ([SVG](figures/{name}.svg))\n",
-            f.caption
-        );
+        out.figure(FigureLink {
+            name: name.into(),
+            caption: f.caption.clone(),
+            png: format!("figures/{name}.png"),
+            svg: format!("figures/{name}.svg"),
+        });
     }
 }
 
@@ -485,18 +487,18 @@ fn fluid_fields(run: &LoggedRun) -> Option<FluidFields> {
     ))
 }
 
-/// The report's part "Beyond the paper" for the reviewer's studies, as Markdown.
+/// The reviewer's sections (8.4 to 8.9) of the part "Beyond the paper", written to `out`.
 pub fn section(
+    out: &mut Doc,
     rev: &Reviewer,
     studies: &Studies,
     reference: &Reference,
     figures: &[FigureFile],
-) -> Result<String, ReferenceError> {
+) -> Result<(), ReferenceError> {
     let conv: Vec<RunRecord> = studies.convergence.iter().map(|r| r.0.clone()).collect();
-    let mut out = String::new();
 
     // 1. Convergence under perturbation.
-    out.push_str("### 8.4 Convergence under perturbation\n\n");
+    out.section("8.4 Convergence under perturbation");
     out.push_str(
         "The Neumann box with the Taylor–Green pressure, each fluid particle moved uniformly \
          within a disc of radius 0.1, 0.2 or 0.3 dr (experiments/perturbed-convergence-{1,2,3}.toml, \
@@ -572,10 +574,10 @@ pub fn section(
         o("MPS-MIRROR", 3),
         ratios.join(", "),
     );
-    figure(&mut out, figures, "beyond-perturbed-convergence");
+    figure(out, figures, "beyond-perturbed-convergence");
 
     // 2. Sensitivity.
-    out.push_str("### 8.5 Sensitivity of LRBP to its free parameters\n\n");
+    out.section("8.5 Sensitivity of LRBP to its free parameters");
     out.push_str(
         "MPS-LRBP on the Neumann box, regular particles, n = 21, 41, 81 (experiments/sensitivity.toml \
          and sensitivity-re.toml); one parameter of `LrbpParams` changed at a time:\n\n\
@@ -631,11 +633,11 @@ pub fn section(
         ratio("margin = 2", "margin = 0.5 (default)"),
     );
     for (name, _, _) in sensitivity_variants() {
-        figure(&mut out, figures, &name);
+        figure(out, figures, &name);
     }
 
     // 3. Gradient and matrices.
-    out.push_str("### 8.6 The pressure gradient at the wall, and the matrices\n\n");
+    out.section("8.6 The pressure gradient at the wall, and the matrices");
     out.push_str(
         "`grad_l2` is the relative L2 error of ∇p at the fluid particles within r_e of the wall. \
          It comes from one operator for every treatment: the unweighted least-squares fit of a \
@@ -733,11 +735,11 @@ pub fn section(
             }
         );
     }
-    figure(&mut out, figures, "beyond-gradient");
-    figure(&mut out, figures, "beyond-matrix");
+    figure(out, figures, "beyond-gradient");
+    figure(out, figures, "beyond-matrix");
 
     // 4. VPM's dummy rule.
-    out.push_str("### 8.7 VPM's dummy rule\n\n");
+    out.section("8.7 VPM's dummy rule");
     let vpm = reference.level("mps_vpm")?;
     let (paper_mean, paper_range) = (Some(vpm.mean), Some((vpm.low, vpm.high)));
     let our_fig7 = {
@@ -805,10 +807,10 @@ pub fn section(
             );
         }
     }
-    figure(&mut out, figures, "beyond-vpm-dummy");
+    figure(out, figures, "beyond-vpm-dummy");
 
     // 5. The pentagon.
-    out.push_str("### 8.8 A pentagon with Dirichlet and with mixed data\n\n");
+    out.section("8.8 A pentagon with Dirichlet and with mixed data");
     out.push_str(
         "experiments/polygon-mixed.toml: a convex pentagon, p = exp(x/3) sin(y/2) + x²/7, \
          Dirichlet data on every piece, or Dirichlet on two pieces and Neumann on three; regular \
@@ -844,10 +846,10 @@ pub fn section(
             poly_orders.join(", ")
         );
     }
-    figure(&mut out, figures, "beyond-polygon-mixed");
+    figure(out, figures, "beyond-polygon-mixed");
 
     // 6. The pure-Neumann convention.
-    out.push_str("### 8.9 The pure-Neumann convention\n\n");
+    out.section("8.9 The pure-Neumann convention");
     out.push_str(
         "With Neumann data on every piece the discrete pressure is fixed only up to a constant \
          (the solve's border imposes Σ p_i = 0). Before Eqs. 29–30 the report adds to the \
@@ -913,7 +915,7 @@ pub fn section(
              the verdicts of the paper's claims use the mean shift throughout.\n"
         );
     }
-    Ok(out)
+    Ok(())
 }
 
 #[cfg(test)]

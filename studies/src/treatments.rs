@@ -23,7 +23,7 @@ use bcbench_core::Layout;
 use crate::ReportError;
 use crate::stats::{median, paired};
 use crate::{LogError, RunRecord, Status, decode_log};
-use bcbench_report::Table;
+use bcbench_report::{Chart, ChartSpec, Doc, FigureLink, Part, Table};
 
 /// The added studies, in the order `reproduce` runs them: regular particles, then noisy.
 pub const STUDIES: [&str; 2] = ["treatments", "treatments-noisy"];
@@ -309,20 +309,21 @@ pub fn tables(
         .collect()
 }
 
-/// The Markdown of the part, given its tables and the figure's link (`None`: not drawn).
+/// The part, given its tables (one per interior scheme, each a section with its chart) and
+/// its figure (`None`: not drawn).
 pub fn section(
     tables: &[Table],
-    figure: Option<(String, String, String)>,
+    figure: Option<FigureLink>,
     regular: &[RunRecord],
     noisy: &[RunRecord],
-) -> String {
-    let mut out = String::from("## 7. Which wall treatment?\n\n");
+) -> Part {
+    let mut out = Doc::new("treatments", "7. Which wall treatment?");
     if regular.is_empty() {
         out.push_str(
             "Not run: `results/treatments/runs.mcap` is missing (`bcbench reproduce` runs \
              `experiments/treatments.toml` and `experiments/treatments-noisy.toml`).\n\n",
         );
-        return out;
+        return out.finish();
     }
     let count = |runs: &[RunRecord], s: Status| runs.iter().filter(|r| r.status == s).count();
     let _ = writeln!(
@@ -332,7 +333,8 @@ pub fn section(
          on the box, the triangle, the quarter disc and the conformance battery's pentagon. \
          Regular particles: {} runs ({} ok, {} failed, {} declined); 20 perturbed layouts: {} \
          runs ({} ok, {} failed, {} declined). A declined pair names the capability the \
-         treatment lacks; the known limitations are explained in the plugin READMEs.\n",
+         treatment lacks; the known limitations are explained in the plugin READMEs. One \
+         section per interior scheme.\n",
         regular.len(),
         count(regular, Status::Ok),
         count(regular, Status::Failed),
@@ -342,31 +344,40 @@ pub fn section(
         count(noisy, Status::Failed),
         count(noisy, Status::Skipped),
     );
-    for t in tables {
-        let _ = writeln!(
-            out,
-            "**{}** (`tables/{}.csv`, `.parquet`, `.md`)\n\n{}",
-            t.title,
-            t.name,
-            t.markdown_rows()
-        );
-        for n in &t.notes {
-            let _ = writeln!(out, "- {n}");
+    if let Some(f) = figure {
+        out.figure(f);
+    }
+    for (k, t) in tables.iter().enumerate() {
+        let interior = t.name.strip_prefix("treatments-").unwrap_or(&t.name);
+        out.section(&format!(
+            "7.{} With the `{interior}` interior scheme",
+            k + 1
+        ));
+        out.table(t);
+        let column = |prefix: &str| {
+            (t.columns.iter().map(|c| c.0.as_str())).find(|name| name.starts_with(prefix))
+        };
+        if let (Some(l2), Some(cost)) = (column("L2 n="), column("setup+solve s")) {
+            let spec = ChartSpec {
+                x: (cost, true),
+                y: (l2, true),
+                series: &["treatment"],
+                case: &["shape", "treatment", "layout"],
+                lines: false,
+            };
+            let title = format!("{l2} against {cost}, {interior} interior scheme");
+            if let Some(c) = Chart::from_table(t, &format!("cost-{interior}"), &title, spec) {
+                out.chart(c);
+            }
         }
-        out.push('\n');
     }
-    if let Some((png, caption, svg)) = figure {
-        let _ = writeln!(
-            out,
-            "![fig-treatments-cost]({png})\n\n*{caption}* ([SVG]({svg}))\n"
-        );
-    }
-    out
+    out.finish()
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use bcbench_report::Block;
 
     /// Mirror particles on the cell-centred lattice, the others on the vertex-centred one.
     fn natural(b: &str) -> Layout {
@@ -430,10 +441,20 @@ mod tests {
         assert_eq!(t.number("Wilcoxon p vs lrbp", 0), None);
         assert_eq!(t.number("L2 n=41", 2), None);
         assert_eq!(t.text_at("note", 2), Some("skipped: concave corner"));
-        let md = section(std::slice::from_ref(t), None, &regular, &noisy);
-        assert!(md.contains("## 7. Which wall treatment?"), "{md}");
-        assert!(md.contains("| box | lrbp |"), "{md}");
-        assert!(section(&[], None, &[], &[]).contains("Not run"));
+        let part = section(std::slice::from_ref(t), None, &regular, &noisy);
+        assert_eq!(part.title, "7. Which wall treatment?");
+        assert_eq!(part.sections[0].title, "7.1 With the `mps` interior scheme");
+        assert!(matches!(&part.sections[0].blocks[0], Block::Table(x) if x == t));
+        let Some(Block::Chart(c)) = part.sections[0].blocks.get(1) else {
+            panic!("a chart of the table: {:?}", part.sections[0].blocks);
+        };
+        assert_eq!(c.series[0].label, "lrbp");
+        assert_eq!(
+            c.series[0].points[0].case,
+            "shape box, treatment lrbp, layout vertex-centred"
+        );
+        let empty = section(&[], None, &[], &[]);
+        assert!(matches!(&empty.intro[0], Block::Text(t) if t.contains("Not run")));
     }
 
     #[test]

@@ -93,6 +93,7 @@ fn report_and_reproduce_read_merged_directories() {
         paper: dir.join("paper"),
         cache: true,
         threads: Some(2),
+        html: false,
     };
     // Each experiment in two shards sharing results/cache, merged into results/<name>; the
     // reviewer's studies where the tiny set has them.
@@ -116,8 +117,8 @@ fn report_and_reproduce_read_merged_directories() {
     }
     let mut out = Vec::new();
     bcbench::report(&options, &registry, &mut out).unwrap();
-    let merged_report = std::fs::read_to_string(options.paper.join("REPRODUCTION.md")).unwrap();
-    assert!(merged_report.contains("## 1. Convergence"));
+    let merged_report = bcbench::read_report(&options.paper);
+    assert!(merged_report.contains("1. Convergence on the Neumann box"));
 
     // The shards filled the cache: reproduce computes nothing and writes the same report.
     bcbench::assert_cached_rerun(&options, &registry, &merged_report);

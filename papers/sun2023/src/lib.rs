@@ -9,12 +9,14 @@
 //!
 //! - [`Studies`]: the logged runs of the paper's experiments;
 //! - [`report_tables`], [`draw_figures`]: the paper's tables ([`Table`]) and figures;
-//! - [`render`]: the Markdown of the paper's sections (1 to 6), with a verdict per claim.
+//! - [`render`]: the paper's blocks of the report ([`Paper`]): the index's summary with a
+//!   verdict per claim, and the part of its sections (1 to 6).
 #![deny(missing_docs)]
 
 pub use figures::{LayoutStudy, draw_figures};
 pub use report::{
-    ERROR_TOLERANCE, Inputs, ORDER_TOLERANCE, PAPER_EXPERIMENTS, Studies, render, report_tables,
+    ERROR_TOLERANCE, Inputs, ORDER_TOLERANCE, PAPER_EXPERIMENTS, Paper, Studies, render,
+    report_tables,
 };
 pub use tables::{
     ClaimError, PAPER_METHODS, PaperLevels, PaperMethod, Reference, ReferenceError, Statement,

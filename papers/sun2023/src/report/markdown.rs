@@ -1,5 +1,6 @@
-//! The text of `REPRODUCTION.md`: one section per part of the paper, each with its
-//! parameters, tables, figures and findings, then the errata and the list of files.
+//! The paper's part of the report: the index's summary (every verdict), then one section per
+//! part of the paper, each with its parameters, tables, figures and findings, then the errata
+//! and the list of files.
 
 use std::collections::{BTreeMap, BTreeSet};
 use std::fmt::Write as _;
@@ -14,6 +15,7 @@ use crate::stats::paired;
 use crate::tables::{Reference, ReferenceError, Table};
 use crate::{FigureFile, LoggedRun, RunRecord, Status};
 use bcbench_harness::StatusCounts;
+use bcbench_report::{Block, Chart, ChartSpec, Doc, FigureLink, Part};
 
 /// Everything the document shows.
 pub struct Inputs<'a> {
@@ -29,16 +31,18 @@ pub struct Inputs<'a> {
     pub paper_dir: &'a Path,
     /// The code version of the binary writing the report.
     pub code_version: &'a str,
-    /// The part "Which wall treatment?", rendered.
-    pub treatments: &'a str,
 }
 
-fn relative(path: &Path, base: &Path) -> String {
-    let rel = path.strip_prefix(base).unwrap_or(path);
-    rel.components()
-        .map(|c| c.as_os_str().to_string_lossy().into_owned())
-        .collect::<Vec<_>>()
-        .join("/")
+/// The paper's blocks of the report: what the index shows (the provenance, the summary and
+/// every verdict), and the part of its sections.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Paper {
+    /// The report's title.
+    pub title: String,
+    /// The index's blocks.
+    pub intro: Vec<Block>,
+    /// The part "The paper's claims": sections 1 to 6.
+    pub part: Part,
 }
 
 fn records(runs: &[LoggedRun]) -> Vec<RunRecord> {
@@ -52,7 +56,7 @@ fn cell(text: &str) -> String {
 
 /// The findings as a table, then the reason of each difference; a reason given earlier in the
 /// document (`given`: reason → the claim it was first given for) is referred to, not repeated.
-fn findings_table(out: &mut String, findings: &[Finding], given: &mut BTreeMap<String, String>) {
+fn findings_table(out: &mut Doc, findings: &[Finding], given: &mut BTreeMap<String, String>) {
     out.push_str("| source | claim | paper | bcbench | verdict |\n|:---|:---|:---|:---|:---|\n");
     for f in findings {
         let _ = writeln!(
@@ -83,15 +87,9 @@ fn findings_table(out: &mut String, findings: &[Finding], given: &mut BTreeMap<S
     out.push('\n');
 }
 
-fn figure(out: &mut String, inputs: &Inputs<'_>, name: &str) {
+fn figure(out: &mut Doc, inputs: &Inputs<'_>, name: &str) {
     if let Some(f) = inputs.figures.iter().find(|f| f.name == name) {
-        let _ = writeln!(
-            out,
-            "![{name}]({})\n\n*{}* ([SVG]({}))\n",
-            relative(&f.png, inputs.paper_dir),
-            f.caption,
-            relative(&f.svg, inputs.paper_dir)
-        );
+        out.figure(FigureLink::of(f, inputs.paper_dir));
     }
 }
 
@@ -102,7 +100,7 @@ fn table<'a>(inputs: &'a Inputs<'_>, name: &str) -> Option<&'a Table> {
 /// The results of one section: its `tables` that were written, a findings table per entry
 /// of `findings`, then its `figures` that were drawn.
 fn results(
-    out: &mut String,
+    out: &mut Doc,
     inputs: &Inputs<'_>,
     given: &mut BTreeMap<String, String>,
     tables: &[&str],
@@ -120,23 +118,14 @@ fn results(
     }
 }
 
-fn table_block(out: &mut String, inputs: &Inputs<'_>, name: &str) {
+fn table_block(out: &mut Doc, inputs: &Inputs<'_>, name: &str) {
     if let Some(t) = table(inputs, name) {
-        let _ = writeln!(
-            out,
-            "**{}** (`tables/{name}.csv`, `.parquet`, `.md`)\n\n{}",
-            t.title,
-            t.markdown_rows()
-        );
-        for n in &t.notes {
-            let _ = writeln!(out, "- {n}");
-        }
-        out.push('\n');
+        out.table(t);
     }
 }
 
 /// The parameters of one study, read from its records.
-fn parameters(out: &mut String, runs: &[LoggedRun]) {
+fn parameters(out: &mut Doc, runs: &[LoggedRun]) {
     let ok: Vec<&RunRecord> = runs.iter().map(|r| &r.0).collect();
     if ok.is_empty() {
         out.push_str("No runs in the log.\n\n");
@@ -306,9 +295,8 @@ fn tally(findings: &[Finding]) -> (usize, usize, usize) {
     (r, findings.len() - r - n, n)
 }
 
-/// The paper's sections of the document (its title, summary, sections 1 to 6), followed by
-/// `inputs.treatments`.
-pub fn render(inputs: &Inputs<'_>) -> Result<String, ReferenceError> {
+/// The paper's blocks of the report: the index's summary and the part of sections 1 to 6.
+pub fn render(inputs: &Inputs<'_>) -> Result<Paper, ReferenceError> {
     let s = inputs.studies;
     let reference = inputs.reference;
     let (conv, irr) = (records(&s.convergence), records(&s.irregular));
@@ -325,12 +313,12 @@ pub fn render(inputs: &Inputs<'_>) -> Result<String, ReferenceError> {
     let (reproduced, differs, not_run) = tally(&all);
 
     let mut given = BTreeMap::new();
-    let mut out = String::new();
+    let mut out = Doc::new("", "");
     out.push_str(
-        "# Reproduction of Sun et al. (2023), LRBP for the pressure Poisson equation\n\n\
-         > Generated by `bcbench report` from the run logs `results/<experiment>/runs.mcap` and \
+        "> Generated by `bcbench report` from the run logs `results/<experiment>/runs.mcap` and \
          the paper's numbers in `reference/`. Do not edit: `cargo run --release -- reproduce` \
-         (or `just reproduce`) reruns what changed and writes this file again.\n\n",
+         (or `just reproduce`) reruns what changed and writes these pages again \
+         (`bcbench report --html` also writes them as a site, `site/index.html`).\n\n",
     );
     let _ = writeln!(
         out,
@@ -383,8 +371,10 @@ pub fn render(inputs: &Inputs<'_>) -> Result<String, ReferenceError> {
         );
     }
     out.push('\n');
+    let intro = out.finish().intro;
 
-    out.push_str("## 1. Convergence on the Neumann box (Section 3.1, Table 1, Fig. 5)\n\n");
+    let mut out = Doc::new("paper", "The paper's claims");
+    out.section("1. Convergence on the Neumann box (Section 3.1, Table 1, Fig. 5)");
     parameters(&mut out, &s.convergence);
     out.push_str(
         "The paper's Table 1 next to ours, order by order (the paper's LS column is LS-LRBP):\n\n",
@@ -397,12 +387,25 @@ pub fn render(inputs: &Inputs<'_>) -> Result<String, ReferenceError> {
         &[&t1, &s31],
         &["fig4-layout", "fig5-convergence"],
     );
+    if let Some(t) = table(inputs, "table1") {
+        let spec = ChartSpec {
+            x: ("dr", true),
+            y: ("l2", true),
+            series: &["method"],
+            case: &["method", "n"],
+            lines: true,
+        };
+        let title = "L2 error against dr per method (Table 1, Fig. 5)";
+        if let Some(c) = Chart::from_table(t, "table1-l2", title, spec) {
+            out.chart(c);
+        }
+    }
     out.push_str(
         "Errors and orders of every method and grid are in `tables/table1.csv` (and `.parquet`, \
          `.md`).\n\n",
     );
 
-    out.push_str("## 2. Irregular particles (Section 3.2, Figs. 6–8)\n\n");
+    out.section("2. Irregular particles (Section 3.2, Figs. 6–8)");
     parameters(&mut out, &s.irregular);
     let (seeds, methods, mismatches) = same_particles(&s.irregular);
     if seeds > 0 {
@@ -429,7 +432,7 @@ pub fn render(inputs: &Inputs<'_>) -> Result<String, ReferenceError> {
         &["fig6-layout-irregular", "fig7-seeds", "fig8-maps"],
     );
 
-    out.push_str("## 3. Other boundary shapes (Section 3.3, Figs. 9–11)\n\n");
+    out.section("3. Other boundary shapes (Section 3.3, Figs. 9–11)");
     parameters(&mut out, &s.shapes);
     results(
         &mut out,
@@ -440,11 +443,12 @@ pub fn render(inputs: &Inputs<'_>) -> Result<String, ReferenceError> {
         &["fig9-layout-shapes", "fig10-boundary", "fig11-error-maps"],
     );
 
-    out.push_str("## 4. The conclusions (Section 4)\n\n");
+    out.section("4. The conclusions (Section 4)");
     findings_table(&mut out, &s4, &mut given);
 
+    out.section("5. Errata and readings of the paper");
     out.push_str(ERRATA);
-    out.push_str("## 6. Files\n\n");
+    out.section("6. Files");
     out.push_str(
         "- run logs: `results/<experiment>/runs.mcap` (MCAP; topics `/runs`, the run records as \
          JSON, and `/fields`, the point values as `foxglove.PointCloud`), with \
@@ -454,20 +458,18 @@ pub fn render(inputs: &Inputs<'_>) -> Result<String, ReferenceError> {
         let _ = writeln!(out, "- `tables/{}.{{csv,parquet,md}}`: {}", t.name, t.title);
     }
     for f in inputs.figures {
-        let _ = writeln!(
-            out,
-            "- `{}`, `{}`",
-            relative(&f.png, inputs.paper_dir),
-            relative(&f.svg, inputs.paper_dir)
-        );
+        let f = FigureLink::of(f, inputs.paper_dir);
+        let _ = writeln!(out, "- `{}`, `{}`", f.png, f.svg);
     }
     out.push('\n');
-    out.push_str(inputs.treatments);
-    Ok(out)
+    Ok(Paper {
+        title: "Reproduction of Sun et al. (2023), LRBP for the pressure Poisson equation".into(),
+        intro,
+        part: out.finish(),
+    })
 }
 
-const ERRATA: &str = "## 5. Errata and readings of the paper\n\n\
-**Eqs. 27–28 are not the normal derivative.** As printed they give ∂p/∂x on the walls x = 0, \
+const ERRATA: &str = "**Eqs. 27–28 are not the normal derivative.** As printed they give ∂p/∂x on the walls x = 0, \
 2π as (ρ/4) cos 2y · e^{−4νt}, which is the wall trace of p itself (up to a constant), not its \
 derivative. For p = (ρ/4)(cos 2x + cos 2y) e^{−4νt}, ∂p/∂x = −(ρ/2) sin 2x · e^{−4νt} \
 vanishes on x = 0 and x = 2π, and ∂p/∂y vanishes on y = 0 and y = 2π: the normal derivative \

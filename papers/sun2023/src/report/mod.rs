@@ -4,7 +4,7 @@
 //!
 //! - [`Studies`]: the runs of the paper's three experiments ([`PAPER_EXPERIMENTS`]);
 //! - [`report_tables`]: every table of the paper's part, in the order of the paper;
-//! - [`render`]: the Markdown of the paper's sections, from their [`Inputs`].
+//! - [`render`]: the paper's blocks of the report ([`Paper`]), from their [`Inputs`].
 //!
 //! # note
 //! The logs are `results/<experiment>/runs.mcap`; a missing log leaves its section empty
@@ -27,7 +27,7 @@ mod seeds;
 mod shapes;
 
 pub use findings::{ERROR_TOLERANCE, ORDER_TOLERANCE};
-pub use markdown::{Inputs, render};
+pub use markdown::{Inputs, Paper, render};
 
 /// The experiments of the paper, in its order: Section 3.1, 3.2, 3.3.
 pub const PAPER_EXPERIMENTS: [&str; 3] = ["convergence", "irregular", "shapes"];
