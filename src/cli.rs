@@ -105,8 +105,8 @@ pub enum Command {
         #[arg(long, value_name = "NAME", value_parser = parse_tag)]
         tag: Option<Tag>,
     },
-    /// Rebuild the tables, figures and paper/REPRODUCTION.md from the stored run logs, without
-    /// solving anything.
+    /// Rebuild the tables, figures and paper/REPRODUCTION.md with its pages (and with --html
+    /// the site paper/site) from the stored run logs, without solving anything.
     Report {
         /// Where to read and write.
         #[command(flatten)]
@@ -181,6 +181,9 @@ pub struct ReproduceDirs {
     /// Directory of the report.
     #[arg(long, value_name = "DIR", default_value = "paper")]
     pub paper: PathBuf,
+    /// Also write the report as a static site, DIR/site/index.html (no server, no network).
+    #[arg(long)]
+    pub html: bool,
 }
 
 /// A tag name from the command line.
@@ -198,6 +201,7 @@ impl ReproduceDirs {
             cache,
             threads: None,
             tag: None,
+            html: self.html,
         }
     }
 }
