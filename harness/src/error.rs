@@ -1,7 +1,8 @@
 //! The harness's error type.
 
 use crate::{
-    ManifestError, MergeError, OutDirError, OutputError, PruneError, RegistryError, VtkError,
+    CompareError, GatesError, ManifestError, MergeError, OutDirError, OutputError, PruneError,
+    RegistryError, SlurmError, TagError, VtkError,
 };
 
 /// Everything that stops a harness command (a failing case does not: it is recorded).
@@ -29,6 +30,9 @@ pub enum Error {
     /// output set read back is incomplete or mixed.
     #[error(transparent)]
     OutDir(#[from] OutDirError),
+    /// The Slurm scripts cannot be generated (an unsafe value) or written.
+    #[error("slurm: {0}")]
+    Slurm(#[from] SlurmError),
     /// The result cache cannot be pruned.
     #[error(transparent)]
     Prune(#[from] PruneError),
@@ -40,8 +44,12 @@ pub enum Error {
         /// The pool builder's message.
         message: String,
     },
-    /// The `--export-matrix` directory cannot be created.
-    #[error("cannot create the matrix export directory {}: {message}", dir.display())]
+    /// The `--export-matrix` directory cannot be created or written in.
+    #[error(
+        "output directory {}: cannot use it for --export-matrix: {message}; give a writable \
+         directory",
+        dir.display()
+    )]
     Export {
         /// The directory.
         dir: std::path::PathBuf,
@@ -51,6 +59,25 @@ pub enum Error {
     /// Writing to the terminal failed.
     #[error("cannot write the summary: {0}")]
     Terminal(#[from] std::io::Error),
+    /// `bcbench compare`: a side cannot be read (a missing, damaged or unreadable input).
+    #[error(transparent)]
+    Compare(#[from] CompareError),
+    /// `bcbench compare --gates`: the gates file is unreadable or invalid.
+    #[error(transparent)]
+    Gates(#[from] GatesError),
+    /// `bcbench compare --gates`: gates are breached (the comparison lists each breach).
+    #[error(
+        "{breaches} gate breaches of {gates} gates (listed above with case, metric, base, new, ratio and limit)"
+    )]
+    GatesBreached {
+        /// Breaches.
+        breaches: usize,
+        /// Gates in the file.
+        gates: usize,
+    },
+    /// A run cannot be tagged (a bad or existing tag name, or its outputs).
+    #[error("tag: {0}")]
+    Tag(#[from] TagError),
     /// `bcbench check`: some supported conformance checks failed (the scorecard says which).
     #[error("{failed} of {checks} conformance checks failed")]
     ChecksFailed {
@@ -59,4 +86,16 @@ pub enum Error {
         /// Checks run, skipped ones included.
         checks: usize,
     },
+}
+
+impl Error {
+    /// The process exit status for this error: 2 for an input of `compare` that cannot be
+    /// read (a run, a tag or a gates file), 1 for everything else (a breached gate, a failed
+    /// check, an invalid manifest, …).
+    pub fn exit_code(&self) -> u8 {
+        match self {
+            Self::Compare(_) | Self::Gates(_) => 2,
+            _ => 1,
+        }
+    }
 }
