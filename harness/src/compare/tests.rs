@@ -31,7 +31,7 @@ fn side(name: &str, mut records: Vec<RunRecord>) -> Side {
         runs: vec![RunSource {
             path: PathBuf::from(name),
             experiment: "e".into(),
-            manifest_hash: crate::manifest_hash(&records),
+            manifest_hash: crate::manifest_hash(records.iter().map(|r| r.case_id.as_str())),
             code_version: format!("version of {name}"),
             records: records.len(),
             tag: None,
