@@ -262,6 +262,27 @@ pub enum StencilError {
         /// Neighbours needed.
         needed: usize,
     },
+    /// Enough neighbours lie within the support, but too few of them have a positive weight:
+    /// the weight function underflows to zero there (for example under a large weight
+    /// exponent), so those neighbours do not count.
+    #[error(
+        "{scheme}: point at ({x:.6}, {y:.6}) has {within} neighbours within r_e but only \
+         {positive} with a positive weight, needs at least {needed}: the weight function \
+         underflows to zero there (lower the scheme's weight exponent)",
+        x = at.x, y = at.y
+    )]
+    WeightsVanish {
+        /// Scheme name.
+        scheme: String,
+        /// Position of the centre.
+        at: Vec2,
+        /// Neighbours strictly within the support radius `r_e`.
+        within: usize,
+        /// Neighbours with a positive weight.
+        positive: usize,
+        /// Neighbours of positive weight needed.
+        needed: usize,
+    },
     /// The neighbourhood is degenerate (for example collinear) and the stencil's moment
     /// matrix is singular.
     #[error("{scheme}: neighbourhood of point at ({x:.6}, {y:.6}) is degenerate: {message}", x = at.x, y = at.y)]

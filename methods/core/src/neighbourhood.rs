@@ -46,13 +46,46 @@ pub fn neighbour_weights<T>(
     Ok(())
 }
 
-/// The [`StencilError::TooFewNeighbours`] of `scheme` at `at` when no neighbour has a
-/// positive weight.
-pub fn no_neighbours(scheme: &str, at: Vec2) -> StencilError {
-    StencilError::TooFewNeighbours {
-        scheme: scheme.into(),
-        at,
-        got: 0,
-        needed: 1,
+/// The error of `scheme` at `at` when no neighbour has a positive weight, `within` of them
+/// lying strictly inside the support radius: see [`few_positive`].
+pub fn no_neighbours(scheme: &str, at: Vec2, within: usize) -> StencilError {
+    few_positive(scheme, at, within, 0, 1)
+}
+
+/// The error of `scheme` at `at` when only `positive` neighbours have a positive weight and
+/// `needed` are needed, `within` of them lying strictly inside the support radius:
+/// [`StencilError::TooFewNeighbours`] when the support itself holds too few, and
+/// [`StencilError::WeightsVanish`] when enough lie inside but their weights underflowed.
+pub fn few_positive(
+    scheme: &str,
+    at: Vec2,
+    within: usize,
+    positive: usize,
+    needed: usize,
+) -> StencilError {
+    if within < needed {
+        StencilError::TooFewNeighbours {
+            scheme: scheme.into(),
+            at,
+            got: within,
+            needed,
+        }
+    } else {
+        StencilError::WeightsVanish {
+            scheme: scheme.into(),
+            at,
+            within,
+            positive,
+            needed,
+        }
     }
+}
+
+/// How many of `neighbours` lie strictly within distance `re` of `centre`.
+pub fn count_within(centre: Vec2, neighbours: &[Vec2], re: f64) -> usize {
+    let re2 = re * re;
+    neighbours
+        .iter()
+        .filter(|x| (*x - centre).norm_squared() < re2)
+        .count()
 }

@@ -16,6 +16,7 @@
 
 use nalgebra::{Cholesky, Matrix5, Vector5};
 
+use crate::neighbourhood::{count_within, few_positive};
 use crate::{StencilError, Vec2};
 
 /// Unknowns of the fit: the five derivatives of the Taylor expansion.
@@ -34,6 +35,9 @@ pub struct TaylorFit<'a> {
     pub inv_length: f64,
     /// The factor applied to every `zᵀ a_j`.
     pub scale: f64,
+    /// The support radius `r_e`: beyond it every weight is zero by construction, so a
+    /// neighbour inside it with a zero weight is one whose weight underflowed.
+    pub support: f64,
 }
 
 impl TaylorFit<'_> {
@@ -43,7 +47,10 @@ impl TaylorFit<'_> {
     /// (zero outside the support), or `None` when the neighbour coincides with the centre;
     /// `row(s)` is the row of monomials of the scaled offset `s = d · inv_length`.
     ///
-    /// Fails with [`StencilError::TooFewNeighbours`] below five neighbours of positive weight,
+    /// Fails with [`StencilError::TooFewNeighbours`] below five neighbours within `support`,
+    /// with [`StencilError::WeightsVanish`] when enough lie within it but fewer than five have
+    /// a positive weight (the weight underflowed), with [`StencilError::Degenerate`] for a
+    /// weight that is not finite,
     /// and with [`StencilError::Degenerate`] when a neighbour coincides with the centre or the
     /// matrix is singular or too ill-conditioned.
     pub fn laplacian(
@@ -65,6 +72,15 @@ impl TaylorFit<'_> {
                     self.degenerate(centre, format!("neighbour {j} coincides with the centre"))
                 );
             };
+            if !w.is_finite() {
+                return Err(self.degenerate(
+                    centre,
+                    format!(
+                        "the weight of neighbour {j} is {w}: the weight function overflows \
+                         (lower the scheme's weight exponent)"
+                    ),
+                ));
+            }
             if w > 0.0 {
                 count += 1;
                 let a = row(d * self.inv_length);
@@ -73,12 +89,8 @@ impl TaylorFit<'_> {
             weights.push(w);
         }
         if count < UNKNOWNS {
-            return Err(StencilError::TooFewNeighbours {
-                scheme: self.scheme.into(),
-                at: centre,
-                got: count,
-                needed: UNKNOWNS,
-            });
+            let within = count_within(centre, neighbours, self.support);
+            return Err(few_positive(self.scheme, centre, within, count, UNKNOWNS));
         }
         let Some(cholesky) = Cholesky::new(m) else {
             return Err(self.degenerate(

@@ -63,6 +63,7 @@ pub fn laplacian(
         min_rcond: params.min_rcond,
         inv_length: inv_re,
         scale: inv_re * inv_re,
+        support: re,
     };
     // The fit weight ω_j of Eq. 15 from the scaled distance.
     let weight = |d: Vec2| {
@@ -192,5 +193,38 @@ mod tests {
         laplacian(&square, Vec2::zeros(), &nb, 2.1, &mut a).unwrap();
         laplacian(&plain, Vec2::zeros(), &nb, 2.1, &mut b).unwrap();
         assert!(a.iter().zip(&b).any(|(x, y)| (x - y).abs() > 1e-3));
+    }
+
+    #[test]
+    fn weights_that_underflow_or_overflow_are_named_as_such() {
+        // At r_e = 2.1 dr the base 1/r − 1 of Eq. 15 is 1.1 at dr, 0.485 at √2 dr and 0.05 at
+        // 2 dr: the power 5000 keeps the four nearest (1.1^5000 ≈ 1e207) and underflows the
+        // other eight to zero; the power 10^4 overflows the nearest.
+        let nb = lattice(2.1, |_| true);
+        assert_eq!(nb.len(), 12);
+        let mut w = Vec::new();
+        let with = |weight_power| LeastSquaresParams {
+            weight_power,
+            ..LeastSquaresParams::default()
+        };
+        let err = laplacian(&with(5000.0), Vec2::zeros(), &nb, 2.1, &mut w).unwrap_err();
+        assert!(
+            matches!(
+                err,
+                StencilError::WeightsVanish {
+                    within: 12,
+                    positive: 4,
+                    needed: 5,
+                    ..
+                }
+            ),
+            "{err}"
+        );
+        assert!(err.to_string().contains("underflows"), "{err}");
+        let err = laplacian(&with(1e4), Vec2::zeros(), &nb, 2.1, &mut w).unwrap_err();
+        assert!(
+            matches!(err, StencilError::Degenerate { .. }) && err.to_string().contains("overflows"),
+            "{err}"
+        );
     }
 }

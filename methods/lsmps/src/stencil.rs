@@ -96,6 +96,7 @@ impl Prepared {
             min_rcond: self.min_rcond,
             inv_length: inv_rs,
             scale: 2.0 * inv_rs * inv_rs,
+            support: self.re,
         };
         let weight = |d: Vec2| {
             let r = d.norm();

@@ -13,7 +13,7 @@
 //! Eq. 18 is written here in difference form `φ_j − φ_i`, as printed; the pressure-gradient
 //! variant with `φ_j − min φ` used in MPS flow solvers is a different operator.
 
-use bcbench_core::neighbourhood::{neighbour_weights, no_neighbours};
+use bcbench_core::neighbourhood::{count_within, neighbour_weights, no_neighbours};
 use bcbench_core::{StencilError, Vec2};
 
 use crate::Kernel;
@@ -41,7 +41,11 @@ pub fn gradient(
         d * (scale * w / r2)
     })?;
     if !any {
-        return Err(no_neighbours(SCHEME, centre));
+        return Err(no_neighbours(
+            SCHEME,
+            centre,
+            count_within(centre, neighbours, kernel.re),
+        ));
     }
     Ok(())
 }

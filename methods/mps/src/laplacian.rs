@@ -13,7 +13,7 @@
 //! lattice, for instance). On irregular particles it is inconsistent: the error does not shrink
 //! under refinement.
 
-use bcbench_core::neighbourhood::{neighbour_weights, no_neighbours};
+use bcbench_core::neighbourhood::{count_within, neighbour_weights, no_neighbours};
 use bcbench_core::{StencilError, Vec2};
 use serde::{Deserialize, Serialize};
 
@@ -58,7 +58,11 @@ pub fn laplacian(
         w
     })?;
     if density <= 0.0 {
-        return Err(no_neighbours(SCHEME, centre));
+        return Err(no_neighbours(
+            SCHEME,
+            centre,
+            count_within(centre, neighbours, kernel.re),
+        ));
     }
     let lambda = match lambda {
         Lambda::Lattice => kernel.lambda,

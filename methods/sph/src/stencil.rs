@@ -24,7 +24,7 @@
 //! not consistent: it is exact for linear functions only on point-symmetric neighbourhoods,
 //! and reproduces `∇²(x²) = 2` only up to the lattice quadrature error of the kernel (README).
 
-use bcbench_core::neighbourhood::{check_context, neighbour_weights, no_neighbours};
+use bcbench_core::neighbourhood::{check_context, count_within, neighbour_weights, no_neighbours};
 use bcbench_core::{SchemeContext, Stencil, StencilError, Vec2};
 
 use crate::{Kernel, Normalisation, SphParams};
@@ -107,7 +107,11 @@ impl Prepared {
             c
         })?;
         if !any {
-            return Err(no_neighbours(SCHEME, centre));
+            return Err(no_neighbours(
+                SCHEME,
+                centre,
+                count_within(centre, neighbours, self.h * self.kernel.support()),
+            ));
         }
         Ok(())
     }
