@@ -16,10 +16,11 @@ fn bad_manifest_fails_with_a_located_message() {
             .args(["run", file.to_str().unwrap(), "--out"])
             .arg(dir.join("out")),
     );
-    // The first problem in file order: [[problem]] is missing before [particles] is read.
+    // The plugin names are checked before any geometry (a misspelt name is reported without
+    // waiting for a large polygon's validation), so the missing [[method]] comes first.
     assert!(stderr.contains("bad.toml:"), "{stderr}");
     assert!(
-        stderr.contains("`problem`") && stderr.contains("missing key"),
+        stderr.contains("`method`") && stderr.contains("missing key"),
         "{stderr}"
     );
     assert!(

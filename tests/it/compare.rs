@@ -45,6 +45,13 @@ fn convergence(n: &str, ls_params: Option<&str>) -> String {
     out.join("\n")
 }
 
+/// How many `[[method]]` entries the real convergence manifest has (every grid runs each).
+fn methods() -> usize {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let real = std::fs::read_to_string(root.join("experiments/convergence.toml")).unwrap();
+    real.lines().filter(|l| l.trim() == "[[method]]").count()
+}
+
 /// Runs `manifest` text into `dir/<out>` (cache `dir/cache`), with extra arguments.
 fn run(dir: &Path, name: &str, manifest: &str, extra: &[&str]) -> Output {
     let file = write(dir, &format!("{name}.toml"), manifest);
@@ -99,7 +106,7 @@ fn a_changed_plugin_parameter_lists_every_changed_metric_and_a_gate_names_the_ca
     // with its case and metric; no other error is.
     let b = read_runs(&base.join("runs.parquet")).unwrap();
     let n = read_runs(&new.join("runs.parquet")).unwrap();
-    assert_eq!(b.len(), 18);
+    assert_eq!(b.len(), 3 * methods());
     let mut changed = 0;
     for (rb, rn) in b.iter().zip(&n) {
         assert_eq!((&rb.label, rb.n), (&rn.label, rn.n), "same case order");
@@ -203,12 +210,16 @@ fn a_different_manifest_lists_its_one_sided_cases_and_a_damaged_input_is_refused
         "a different manifest is not an error\n{err}"
     );
     assert!(
-        out.contains(
-            "manifest mismatch: experiment `convergence` has 0 cases in BASE only and 6 in NEW only"
-        ),
+        out.contains(&format!(
+            "manifest mismatch: experiment `convergence` has 0 cases in BASE only and {} in NEW only",
+            methods()
+        )),
         "{out}"
     );
-    assert!(out.contains("## only in NEW (6 cases)"), "{out}");
+    assert!(
+        out.contains(&format!("## only in NEW ({} cases)", methods())),
+        "{out}"
+    );
     assert!(
         out.contains("| convergence/box/LS-LRBP n=31 vertex-centred seed=0 |"),
         "{out}"
@@ -291,7 +302,7 @@ fn a_tagged_run_is_stored_compared_by_name_and_kept_by_cache_prune() {
     );
     assert!(info["host"].is_string());
     assert_eq!(info["runs"][0]["experiment"], "convergence");
-    assert_eq!(info["runs"][0]["records"], 12);
+    assert_eq!(info["runs"][0]["records"], 2 * methods());
     // No staging directory is left behind.
     let hidden = crate::common::entries(&results.join("runs"), |n| n.starts_with('.'));
     assert!(hidden.is_empty(), "{hidden:?}");
@@ -315,15 +326,23 @@ fn a_tagged_run_is_stored_compared_by_name_and_kept_by_cache_prune() {
     let pruned =
         bcbench_harness::prune_cache(&results.join("cache"), "another code version").unwrap();
     assert!(pruned.removed > 0);
-    let again =
-        bcbench_harness::prune_cache(&results.join("runs"), "another code version").unwrap();
-    assert_eq!(again.removed, 0);
+    // The tags directory holds no cache entry: pruning it is refused and touches nothing.
+    let again = bcbench_harness::prune_cache(&results.join("runs"), "another code version");
+    assert!(
+        matches!(again, Err(bcbench_harness::PruneError::NotACache { .. })),
+        "{again:?}"
+    );
     let o = bin()
         .args(["cache", "prune", "--cache"])
         .arg(&results)
         .output()
         .unwrap();
-    assert!(o.status.success(), "{o:?}");
+    // The results directory is not a cache: refused, and the tag in it is untouched.
+    assert!(
+        !o.status.success()
+            && String::from_utf8_lossy(&o.stderr).contains("not a bcbench result cache"),
+        "{o:?}"
+    );
     assert!(tag.join("convergence").join("runs.mcap").is_file());
     let o = compare(&[
         "v1".as_ref(),
@@ -334,13 +353,19 @@ fn a_tagged_run_is_stored_compared_by_name_and_kept_by_cache_prune() {
     let (out, err) = text(&o);
     assert_eq!(o.status.code(), Some(0), "{out}\n{err}");
     assert!(
-        out.contains("BASE v1: convergence (12 records, code "),
+        out.contains(&format!(
+            "BASE v1: convergence ({} records, code ",
+            2 * methods()
+        )),
         "{out}"
     );
     assert!(out.contains(", tag v1"), "{out}");
     assert!(out.contains("same code version"), "{out}");
     assert!(
-        out.contains("cases 0 regressed, 0 improved, 12 unchanged"),
+        out.contains(&format!(
+            "cases 0 regressed, 0 improved, {} unchanged",
+            2 * methods()
+        )),
         "{out}"
     );
 }
