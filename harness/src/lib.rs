@@ -35,9 +35,10 @@ pub use check::{
     validate_pair,
 };
 pub use compare::{
-    Breach, CaseDiff, CaseKey, Change, CompareError, CompareFormat, Comparison, Gate, GateOutcome,
-    Gates, GatesError, Metric, MetricDiff, MetricKind, RunSource, SeriesDiff, Side, Tolerances,
-    compare, load_run_dir, load_side, render as render_comparison,
+    Breach, CaseDiff, CaseKey, Change, CompareError, CompareFormat, Comparison, ComparisonTable,
+    Gate, GateOutcome, Gates, GatesError, Metric, MetricDiff, MetricKind, RunSource, SeriesDiff,
+    Side, Tolerances, compare, comparison_header, comparison_summary, comparison_tables,
+    load_run_dir, load_side, render as render_comparison,
 };
 pub use convergence::{Series, fill_orders, series};
 pub use error::Error;

@@ -25,7 +25,10 @@ pub use matching::CaseKey;
 pub use metrics::{
     Change, ERROR_RTOL, Metric, MetricKind, ORDER_ATOL, Tolerances, judge, median, ratio,
 };
-pub use render::{CompareFormat, render};
+pub use render::{
+    CompareFormat, Table as ComparisonTable, header_lines as comparison_header, render,
+    summary_line as comparison_summary, tables as comparison_tables,
+};
 
 mod gates;
 mod load;

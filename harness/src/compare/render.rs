@@ -26,11 +26,16 @@ pub enum CompareFormat {
 /// How many regressions the text and Markdown summaries list (JSON and CSV list all).
 const WORST_SHOWN: usize = 20;
 
-/// A table: a title, a header and rows.
-struct Table {
-    title: String,
-    header: Vec<&'static str>,
-    rows: Vec<Vec<String>>,
+/// One table of a comparison as every format shows it: a title, a header and rows of
+/// formatted cells.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Table {
+    /// What the table lists (`changed metrics (3 of 40 judged values)`, …).
+    pub title: String,
+    /// The column names.
+    pub header: Vec<&'static str>,
+    /// The rows, a cell per column.
+    pub rows: Vec<Vec<String>>,
 }
 
 fn num(v: Option<f64>) -> String {
@@ -89,8 +94,10 @@ fn listed(m: &MetricDiff, all: bool) -> bool {
     all || matches!(m.change, Change::Regressed | Change::Improved)
 }
 
-/// The tables of a comparison, in order.
-fn tables(c: &Comparison, gates: Option<&GateOutcome>, all: bool) -> Vec<Table> {
+/// The tables of a comparison, in order (one-sided cases, changed inputs, metrics, global
+/// orders, timings apart, worst regressions, gate breaches); `all` lists every metric and
+/// series, not only the changed ones.
+pub fn tables(c: &Comparison, gates: Option<&GateOutcome>, all: bool) -> Vec<Table> {
     let mut out = Vec::new();
     for (title, keys) in [("only in BASE", &c.only_base), ("only in NEW", &c.only_new)] {
         if !keys.is_empty() {
@@ -263,7 +270,8 @@ fn tables(c: &Comparison, gates: Option<&GateOutcome>, all: bool) -> Vec<Table> 
     out
 }
 
-fn summary_line(c: &Comparison) -> String {
+/// The summary counts in one line.
+pub fn summary_line(c: &Comparison) -> String {
     let s = &c.summary;
     format!(
         "summary: cases {} regressed, {} improved, {} unchanged; values {} regressed, {} \
@@ -300,7 +308,8 @@ fn gates_line(g: &GateOutcome) -> String {
     }
 }
 
-fn header_lines(c: &Comparison, gates: Option<&GateOutcome>) -> Vec<String> {
+/// What the two sides are (tags, code versions, hosts), the tolerances and the notes.
+pub fn header_lines(c: &Comparison, gates: Option<&GateOutcome>) -> Vec<String> {
     let mut lines = vec![side_line("BASE", &c.base), side_line("NEW ", &c.new)];
     lines.push(c.tolerances.describe());
     lines.extend(c.notes.iter().map(|n| format!("note: {n}")));
