@@ -184,6 +184,10 @@ pub struct ReproduceDirs {
     /// Also write the report as a static site, DIR/site/index.html (no server, no network).
     #[arg(long)]
     pub html: bool,
+    /// With --html: the two stored tags (in RESULTS/runs) the site's compare page compares
+    /// [default: the two newest by their recorded time, the older as BASE].
+    #[arg(long, num_args = 2, value_names = ["BASE", "NEW"], requires = "html")]
+    pub compare: Option<Vec<String>>,
 }
 
 /// A tag name from the command line.
@@ -202,6 +206,10 @@ impl ReproduceDirs {
             threads: None,
             tag: None,
             html: self.html,
+            compare: self
+                .compare
+                .as_ref()
+                .and_then(|p| <[String; 2]>::try_from(p.clone()).ok()),
         }
     }
 }

@@ -2,10 +2,11 @@
 //! engine ([`bcbench_harness::compare`](mod@bcbench_harness::compare)) found.
 
 use std::io::Write;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 use bcbench_harness::{
-    CompareFormat, Error, Gates, TAGS_DIR, Tolerances, compare, load_side, render_comparison,
+    CompareFormat, Comparison, Error, Gates, TAGS_DIR, Tolerances, compare, load_side, read_tag,
+    render_comparison, stored_tags,
 };
 
 /// `bcbench compare`: the two sides, the tolerances, the gates and the format.
@@ -92,4 +93,33 @@ pub fn run(args: &CompareArgs, out: &mut dyn Write) -> Result<(), Error> {
         }),
         _ => Ok(()),
     }
+}
+
+/// The comparison of the report site's compare page: the tags `pair` (BASE, NEW) stored in
+/// `results`/runs, or by default the two newest stored tags by the time recorded in their
+/// `tag.json` (the older is BASE; equal times go by name), with the default tolerances.
+/// `None` when no pair is given and fewer than two tags are stored. A tag that cannot be
+/// read is an error naming its file.
+pub fn site_comparison(
+    results: &Path,
+    pair: Option<&[String; 2]>,
+) -> Result<Option<Comparison>, Error> {
+    let tags = results.join(TAGS_DIR);
+    let [base, new] = match pair {
+        Some(pair) => pair.clone(),
+        None => {
+            let mut dated = Vec::new();
+            for name in stored_tags(&tags) {
+                dated.push((read_tag(&tags.join(&name))?.created_unix_s, name));
+            }
+            dated.sort();
+            match dated.as_slice() {
+                [.., (_, base), (_, new)] => [base.clone(), new.clone()],
+                _ => return Ok(None),
+            }
+        }
+    };
+    let base = load_side(&base, &tags)?;
+    let new = load_side(&new, &tags)?;
+    Ok(Some(compare(base, new, &Tolerances::default())))
 }

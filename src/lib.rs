@@ -11,6 +11,7 @@
 use bcbench_harness::{Registry, RegistryError};
 
 pub use cli::{CacheAction, Cli, Command, execute};
+pub use compare::site_comparison;
 pub use reproduce::{
     EXPERIMENTS, REVIEWER_EXPERIMENTS, ReportFiles, ReproduceOptions, STUDIES, assert_cached_rerun,
     build_report, read_report, report, reproduce,

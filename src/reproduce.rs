@@ -50,6 +50,9 @@ pub struct ReproduceOptions {
     pub tag: Option<bcbench_harness::Tag>,
     /// Also write the report as a static site (`paper/site`).
     pub html: bool,
+    /// The stored tags (BASE, NEW) the site's compare page compares [default: the two newest
+    /// by their recorded time, the older as BASE].
+    pub compare: Option<[String; 2]>,
 }
 
 impl Default for ReproduceOptions {
@@ -63,6 +66,7 @@ impl Default for ReproduceOptions {
             threads: None,
             tag: None,
             html: false,
+            compare: None,
         }
     }
 }
@@ -101,7 +105,8 @@ pub struct ReportFiles {
 /// Rebuilds the report from the logs under `results` and the reference numbers in
 /// `reference`, writing everything under `paper`: the index `REPRODUCTION.md`, the pages of
 /// its parts under `reproduction/` (the paper's claims, then the benchmark's own parts), and
-/// with `html` the same pages as a site under `site/`. `natural` gives the lattice layout
+/// with `html` the same pages as a site under `site/` (with `compare`, its compare page).
+/// `natural` gives the lattice layout
 /// each boundary treatment declares natural ([`bcbench_harness::Registry::natural_layout`]).
 pub fn build_report(
     results: &Path,
@@ -110,6 +115,7 @@ pub fn build_report(
     code_version: &str,
     natural: &dyn Fn(&str) -> bcbench_core::Layout,
     html: bool,
+    compare: Option<&bcbench_harness::Comparison>,
 ) -> Result<ReportFiles, ReportError> {
     let reference = Reference::load(reference)?;
     let studies = Studies::load(results)?;
@@ -169,7 +175,7 @@ pub fn build_report(
     };
     let pages = write_markdown(&report, paper)?;
     let site = if html {
-        write_site(&report, &paper.join("site"))?
+        write_site(&report, &paper.join("site"), compare)?
     } else {
         Vec::new()
     };
@@ -280,6 +286,11 @@ pub fn report(
         .map(|(_, info)| (info.name, registry.natural_layout(info.name)))
         .collect();
     let (paper, code) = (&options.paper, registry.code_version());
+    let comparison = if options.html {
+        crate::compare::site_comparison(&options.results, options.compare.as_ref())?
+    } else {
+        None
+    };
     let files = bcbench_harness::write_tree(
         paper,
         REPORT_SET_FILE,
@@ -308,6 +319,7 @@ pub fn report(
                 code,
                 &|b: &str| natural.get(b).copied().unwrap_or_default(),
                 options.html,
+                comparison.as_ref(),
             )
             .map_err(Error::from)
         },
@@ -387,6 +399,7 @@ mod tests {
             threads: Some(2),
             tag: None,
             html: true,
+            compare: None,
         };
         let registry = crate::registry().unwrap();
         let mut out = Vec::new();

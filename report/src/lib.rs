@@ -14,7 +14,9 @@
 //!   a long part), and [`check_links`] for the links between them;
 //! - [`chart`]: an interactive chart drawn from a table's columns ([`Chart`]);
 //! - [`site`]: the same pages as a static HTML site, with sortable and filterable tables and
-//!   the charts drawn by the vendored uPlot ([`write_site`]).
+//!   the charts drawn by the vendored uPlot ([`write_site`]);
+//! - [`site_compare`]: the site's page comparing two stored runs, from the harness's
+//!   [`Comparison`](bcbench_harness::Comparison).
 #![deny(missing_docs)]
 
 pub use chart::{Chart, ChartSpec};
@@ -31,7 +33,7 @@ pub use stats::{
 pub use table::{Cells, Table, TableFiles, format_number};
 
 // The harness's types, as the modules of this crate name them.
-use bcbench_harness::{LoggedRun, OutputError, RunRecord, Status, write_atomic};
+use bcbench_harness::{Comparison, LoggedRun, OutputError, RunRecord, Status, write_atomic};
 
 pub mod chart;
 pub mod document;
@@ -39,5 +41,6 @@ pub mod figure;
 pub mod logs;
 pub mod pages;
 pub mod site;
+pub mod site_compare;
 pub mod stats;
 pub mod table;

@@ -19,7 +19,7 @@ use pulldown_cmark::{CowStr, Event, Options, Parser, Tag};
 
 use crate::document::{Block, FigureLink};
 use crate::pages::{PageKind, PageRef, Report};
-use crate::{Cells, Chart, ReportError, Table, write_atomic};
+use crate::{Cells, Chart, Comparison, ReportError, Table, write_atomic};
 
 /// The vendored uPlot build, its stylesheet and its licence, and the site's own script and
 /// stylesheet: `(file name, contents)`.
@@ -114,14 +114,21 @@ fn prose(text: &str, up: &str) -> String {
     out
 }
 
-/// A table's HTML: its title and files, the cells, the notes.
-fn table_html(out: &mut String, t: &Table, up: &str) {
+/// A table's HTML: its title and (with `files`) its files, the cells, the notes.
+pub(crate) fn table_html(out: &mut String, t: &Table, up: &str, files: bool) {
+    let links = if files {
+        format!(
+            " (<a href=\"{up}tables/{name}.csv\">CSV</a>, <a href=\"{up}tables/{name}.parquet\">\
+             Parquet</a>, <a href=\"{up}tables/{name}.md\">Markdown</a>)",
+            name = escape(&t.name)
+        )
+    } else {
+        String::new()
+    };
     let _ = write!(
         out,
-        "<figure class=\"table\" id=\"table-{name}\"><figcaption><strong>{}</strong> \
-         (<a href=\"{up}tables/{name}.csv\">CSV</a>, <a href=\"{up}tables/{name}.parquet\">\
-         Parquet</a>, <a href=\"{up}tables/{name}.md\">Markdown</a>)</figcaption>\n\
-         <table class=\"data\"><thead><tr>",
+        "<figure class=\"table\" id=\"table-{name}\"><figcaption><strong>{}</strong>{links}\
+         </figcaption>\n<table class=\"data\"><thead><tr>",
         escape(&t.title),
         name = escape(&t.name),
     );
@@ -210,7 +217,7 @@ fn blocks_html(out: &mut String, blocks: &[Block], up: &str) -> Result<(), serde
     for b in blocks {
         match b {
             Block::Text(t) => out.push_str(&prose(t, up)),
-            Block::Table(t) => table_html(out, t, up),
+            Block::Table(t) => table_html(out, t, up, true),
             Block::Figure(f) => figure_html(out, f, up),
             Block::Chart(c) => chart_html(out, c)?,
         }
@@ -247,6 +254,7 @@ fn page_html(
     pages: &[PageRef],
     page: &PageRef,
     up: &str,
+    compare: bool,
 ) -> Result<String, serde_json::Error> {
     let mut body = String::new();
     let mut nav = format!("<a href=\"index.html\">{}</a>", escape(&report.title));
@@ -273,6 +281,12 @@ fn page_html(
                     );
                 }
                 body.push_str("</ul></li>\n");
+            }
+            if compare {
+                body.push_str(
+                    "<li><a href=\"compare.html\">Compare runs</a>: two stored tags side \
+                     by side</li>\n",
+                );
             }
             body.push_str("</ul>\n");
         }
@@ -324,7 +338,19 @@ fn page_html(
             blocks_html(&mut body, &part.sections[s].blocks, up)?;
         }
     }
-    Ok(format!(
+    if compare {
+        nav.push_str(COMPARE_LINK);
+    }
+    Ok(document(&page.title, &nav, &body))
+}
+
+/// The navigation's link to the compare page.
+const COMPARE_LINK: &str = " · <a href=\"compare.html\">Compare runs</a>";
+
+/// A whole page: `title` (plain text), the navigation and the body (HTML), with the site's
+/// scripts and stylesheets.
+pub(crate) fn document(title: &str, nav: &str, body: &str) -> String {
+    format!(
         "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n\
          <meta name=\"viewport\" content=\"width=device-width, initial-scale=1\">\n\
          <title>{title}</title>\n<link rel=\"stylesheet\" href=\"assets/uPlot.min.css\">\n\
@@ -332,14 +358,21 @@ fn page_html(
          <nav>{nav}</nav>\n<main>\n<h1>{title}</h1>\n{body}</main>\n\
          <script src=\"assets/uPlot.iife.min.js\"></script>\n\
          <script src=\"assets/site.js\"></script>\n</body>\n</html>\n",
-        title = escape(&page.title),
-    ))
+        title = escape(title),
+    )
 }
 
 /// Writes the site of `report` into `dir` (a directory of the report's directory, such as
 /// `paper/site`): a page per Markdown page and `assets/`; pages the report no longer has are
-/// removed. Returns the pages written, the index first.
-pub fn write_site(report: &Report, dir: &Path) -> Result<Vec<PathBuf>, ReportError> {
+/// removed. With `compare`, the site also gets `compare.html`
+/// ([`crate::site_compare::compare_html`]), linked from every page's navigation and the
+/// index; without, no page links to it and an old one is removed. Returns the pages written,
+/// the index first (then the compare page).
+pub fn write_site(
+    report: &Report,
+    dir: &Path,
+    compare: Option<&Comparison>,
+) -> Result<Vec<PathBuf>, ReportError> {
     let io = |path: &Path| {
         let path = path.to_path_buf();
         move |source| ReportError::Io {
@@ -352,10 +385,18 @@ pub fn write_site(report: &Report, dir: &Path) -> Result<Vec<PathBuf>, ReportErr
     let mut written = Vec::new();
     for page in &pages {
         let path = dir.join(html_name(page));
-        let html = page_html(report, &pages, page, up).map_err(|e| ReportError::Io {
-            path: path.clone(),
-            source: std::io::Error::other(e),
+        let html = page_html(report, &pages, page, up, compare.is_some()).map_err(|e| {
+            ReportError::Io {
+                path: path.clone(),
+                source: std::io::Error::other(e),
+            }
         })?;
+        write_atomic(&path, html.as_bytes()).map_err(io(&path))?;
+        written.push(path);
+    }
+    if let Some(c) = compare {
+        let path = dir.join(crate::site_compare::COMPARE_PAGE);
+        let html = crate::site_compare::compare_html(c, &report.title);
         write_atomic(&path, html.as_bytes()).map_err(io(&path))?;
         written.push(path);
     }
@@ -418,7 +459,7 @@ mod tests {
         let _ = std::fs::remove_dir_all(&dir);
         std::fs::create_dir_all(&dir).unwrap();
         std::fs::write(dir.join("gone.html"), "old").unwrap();
-        let files = write_site(&report, &dir).unwrap();
+        let files = write_site(&report, &dir, None).unwrap();
         assert!(!dir.join("gone.html").exists());
         assert!(dir.join("assets/uPlot.iife.min.js").is_file());
         let index = std::fs::read_to_string(&files[0]).unwrap();

@@ -2,7 +2,9 @@
 # The report site in a real headless browser: builds the site of the tiny manifests
 # (tests/data/tiny, a few seconds) with `bcbench reproduce --html`, then opens every page in
 # Debian's chromium driven by playwright (tests/browser/test_site.py): tables have their rows,
-# sorting and the filter work, the charts render, hover names a case, a drag zooms.
+# sorting and the filter work, the charts render, hover names a case, a drag zooms. Two tagged
+# runs of the tiny convergence manifest (the second with a changed LS parameter) give the site
+# its compare page, whose tables must have rows and sort.
 # Screenshots go to ${CARGO_TARGET_DIR:-target}/browser-test.
 #
 # Installs Debian's chromium and playwright from PyPI if they are missing (playwright's own
@@ -37,6 +39,11 @@ fi
 
 work=$(mktemp -d -t bcbench-site.XXXXXX)
 trap 'rm -rf "$work"' EXIT
+tiny=tests/data/tiny/convergence.toml
+sed 's/^interior = "ls"$/&\ninterior_params = { weight_power = 0 }/' "$tiny" >"$work/changed.toml"
+"$bin" run "$tiny" --out "$work/results/tagged-base" --threads 2 --tag base >"$work/run.log"
+"$bin" run "$work/changed.toml" --out "$work/results/tagged-new" --threads 2 --tag new \
+  >>"$work/run.log"
 "$bin" reproduce --experiments tests/data/tiny --results "$work/results" \
   --paper "$work/paper" --threads 2 --html >"$work/reproduce.log"
 python3 tests/browser/test_site.py "$work/paper/site" "$shots" "$chromium"

@@ -3,7 +3,8 @@
 Opens every page of a site from disk (no server), and checks that it loads without a script
 error, that every table has its rows, that clicking a header sorts a table, that the filter
 hides the rows without the typed text, and that the charts render (hover names a case, a drag
-zooms). Screenshots go to the output directory.
+zooms). The compare page (`compare.html`, when the site has one) must be linked from the index,
+have rows in its tables and sort one. Screenshots go to the output directory.
 
 Usage: python3 test_site.py SITE_DIR OUT_DIR [CHROMIUM]
 """
@@ -117,6 +118,9 @@ def main():
     pages = sorted(site.glob("*.html"))
     assert (site / "index.html") in pages, f"no index.html in {site}"
     sorted_tables = filtered = charts = checked_tables = 0
+    compared = False
+    if (site / "compare.html") in pages:
+        assert 'href="compare.html"' in (site / "index.html").read_text(), "compare.html unlinked"
     with sync_playwright() as p:
         browser = p.chromium.launch(
             executable_path=chromium, args=["--no-sandbox", "--disable-gpu"]
@@ -134,9 +138,18 @@ def main():
             page.wait_for_load_state("load")
             assert not errors, f"{path.name}: {errors}"
             tables = page.locator("main table")
-            # Every table of the report has the rows of its CSV file.
             data = page.locator("figure.table")
-            for i in range(data.count()):
+            if path.name == "compare.html":
+                # The comparison's tables have no files: each has rows, and one sorts.
+                assert data.count() > 0, "compare.html has no table"
+                for i in range(data.count()):
+                    assert data.nth(i).locator("table tbody tr").count() > 0
+                assert any(
+                    check_sort(page, data.nth(i).locator("table")) for i in range(data.count())
+                ), "no table of compare.html sorts"
+                compared = True
+            # Every table of the report has the rows of its CSV file.
+            for i in range(data.count() if path.name != "compare.html" else 0):
                 fig = data.nth(i)
                 name = fig.get_attribute("id").removeprefix("table-")
                 with open(site.parent / "tables" / f"{name}.csv", newline="") as f:
@@ -167,7 +180,7 @@ def main():
     assert filtered > 0, "no table could be filtered"
     assert charts > 0, "no chart rendered"
     print(
-        f"{len(pages)} pages, {checked_tables} tables with their rows: sorted {sorted_tables}, filtered {filtered}, "
+        f"{len(pages)} pages{' (with compare.html)' if compared else ''}, {checked_tables} tables with their rows: sorted {sorted_tables}, filtered {filtered}, "
         f"{charts} charts rendered; screenshots in {out}"
     )
 

@@ -344,3 +344,78 @@ fn a_tagged_run_is_stored_compared_by_name_and_kept_by_cache_prune() {
         "{out}"
     );
 }
+
+#[test]
+fn the_site_compares_the_two_newest_tags_and_links_the_page() {
+    let dir = scratch("compare-site");
+    let results = dir.join("results");
+    std::fs::create_dir_all(&results).unwrap();
+    let grids = "[11, 21]";
+    run_ok(&results, "a", &convergence(grids, None), &["--tag", "v1"]);
+    // One tag: nothing to compare.
+    assert!(bcbench::site_comparison(&results, None).unwrap().is_none());
+    let changed = convergence(grids, Some("{ weight_power = 0 }"));
+    run_ok(&results, "b", &changed, &["--tag", "v2"]);
+    // The newer (or, in the same second, the later by name) is NEW.
+    let c = bcbench::site_comparison(&results, None).unwrap().unwrap();
+    assert_eq!((c.base.name.as_str(), c.new.name.as_str()), ("v1", "v2"));
+    let named = ["v2".to_string(), "v1".to_string()];
+    let r = bcbench::site_comparison(&results, Some(&named))
+        .unwrap()
+        .unwrap();
+    assert_eq!((r.base.name.as_str(), r.new.name.as_str()), ("v2", "v1"));
+    assert!(c.summary.metrics.regressed + c.summary.metrics.improved > 0);
+
+    let report = bcbench_report::Report {
+        index: "INDEX".into(),
+        pages_dir: "pages".into(),
+        title: "R".into(),
+        intro: vec![bcbench_report::Block::Text("summary\n".into())],
+        parts: Vec::new(),
+    };
+    let site = dir.join("site");
+    let files = bcbench_report::write_site(&report, &site, Some(&c)).unwrap();
+    let page = site.join("compare.html");
+    assert!(files.contains(&page));
+    let html = std::fs::read_to_string(&page).unwrap();
+    let index = std::fs::read_to_string(site.join("index.html")).unwrap();
+    assert!(index.contains("href=\"compare.html\""), "{index}");
+    // Both tags with their code versions and hosts, the summary, and a sortable table row
+    // per changed metric.
+    assert!(
+        html.contains("<strong>v1</strong> against NEW <strong>v2</strong>"),
+        "{html}"
+    );
+    let short = &bcbench::CODE_VERSION[..12];
+    assert!(
+        html.contains(&format!("code {short}, tag v1, host ")),
+        "{html}"
+    );
+    assert!(html.contains(", tag v2, host "), "{html}");
+    assert!(html.contains("summary: cases "), "{html}");
+    assert!(html.contains("<table class=\"data\">"), "{html}");
+    let changed_rows = c
+        .cases
+        .iter()
+        .flat_map(|k| &k.metrics)
+        .filter(|m| {
+            matches!(
+                m.change,
+                bcbench_harness::Change::Regressed | bcbench_harness::Change::Improved
+            )
+        })
+        .count();
+    assert!(changed_rows > 0);
+    let l2_rows = html.matches("<td>l2</td>").count();
+    assert!(l2_rows > 0 && l2_rows <= changed_rows, "{html}");
+    assert!(
+        html.contains("<th data-type=\"text\">new/base</th>"),
+        "{html}"
+    );
+
+    // Without a comparison, no page and no link.
+    bcbench_report::write_site(&report, &site, None).unwrap();
+    assert!(!page.exists());
+    let index = std::fs::read_to_string(site.join("index.html")).unwrap();
+    assert!(!index.contains("compare.html"), "{index}");
+}

@@ -96,6 +96,7 @@ fn report_and_reproduce_read_merged_directories() {
         threads: Some(2),
         tag: None,
         html: false,
+        compare: None,
     };
     // Each experiment in two shards sharing results/cache, merged into results/<name>; the
     // reviewer's studies where the tiny set has them.
