@@ -13,6 +13,7 @@ import csv
 import pathlib
 import sys
 
+from playwright.sync_api import TimeoutError as PlaywrightTimeout
 from playwright.sync_api import sync_playwright
 
 
@@ -102,12 +103,24 @@ def check_chart(page, fig):
             break
     assert named, "hovering the chart names no case"
     before = fig.evaluate("f => [f.uplot.scales.x.min, f.uplot.scales.x.max]")
+    ob = over.bounding_box()  # hovering may have scrolled the page
     page.mouse.move(ob["x"] + ob["width"] * 0.3, ob["y"] + ob["height"] * 0.3)
     page.mouse.down()
     page.mouse.move(ob["x"] + ob["width"] * 0.6, ob["y"] + ob["height"] * 0.7, steps=8)
     page.mouse.up()
+    # uPlot applies the selection on mouseup, but a loaded browser may paint it a frame later:
+    # wait (up to 5 s) for the x range to shrink rather than reading it at once.
+    width = before[1] - before[0]
+    try:
+        page.wait_for_function(
+            "([f, w]) => f.uplot.scales.x.max - f.uplot.scales.x.min < w",
+            arg=[fig.element_handle(), width],
+            timeout=5_000,
+        )
+    except PlaywrightTimeout:
+        pass  # the assertion below reports the ranges
     after = fig.evaluate("f => [f.uplot.scales.x.min, f.uplot.scales.x.max]")
-    assert after != before and after[1] - after[0] < before[1] - before[0], (before, after)
+    assert after != before and after[1] - after[0] < width, (before, after)
 
 
 def main():
