@@ -292,8 +292,10 @@ pub const PLANE_GRIDS: [usize; 3] = [21, 41, 81];
 /// and the linear interpolation at `x_m` misses its own O(dr²). The derived plane mirrors
 /// across the wall (`e = d`) and removes the first term; the second remains, and an O(dr²)
 /// wall value weighed by the stencils' O(1/dr²) is an O(dr) flux error under Neumann data.
-/// Which plane is more accurate is therefore not fixed by the order: it depends on the sign of
-/// the interpolation's one-sided error against the shift's remainder (see the README).
+/// Which plane is more accurate is therefore not fixed by the order: the derived plane keeps
+/// the fit's tangential smoothing `½ M_tt ∂²p/∂t²`, and the shift's remainder cancels it when
+/// the tangential curvature is the larger and of the opposite sign, as on this solution (see
+/// the README and `plane-sweep.toml` of this crate).
 ///
 /// # Panics
 /// If a case fails or the order of the derived plane leaves the band.
