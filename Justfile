@@ -17,6 +17,11 @@ run manifest="experiments/convergence.toml" *args="":
 reproduce *args="":
     cargo run --release -- reproduce {{args}}
 
+# Every study at the CI-sized profile (4 coarsest grids, 3 offsets, 3 seeds per manifest),
+# into results/ci and results/ci/paper, computing every case.
+reproduce-ci *args="":
+    cargo run --release -- reproduce --profile ci --no-cache {{args}}
+
 # Rebuild the tables, figures and paper/REPRODUCTION.md from the stored logs, solving nothing.
 report *args="":
     cargo run --release -- report {{args}}

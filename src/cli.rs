@@ -4,9 +4,10 @@
 //! `bcbench cache prune` and `bcbench compare BASE NEW`.
 
 use std::io::Write;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 use crate::ReproduceOptions;
+use bcbench_harness::Profile;
 use bcbench_harness::{
     Error, LimitSetting, Limits, LogError, Manifest, OutputError, Pair, PluginKind, ReportFormat,
     RunOptions, RunRecord, Shard, Store, check_command, diagnostics, input_error, inspect,
@@ -104,6 +105,12 @@ pub enum Command {
         /// Keep every study's outputs as the stored baseline NAME in RESULTS/runs/NAME.
         #[arg(long, value_name = "NAME", value_parser = parse_tag)]
         tag: Option<Tag>,
+        /// How much of each manifest to run: `full`, or `ci` (the 4 coarsest resolutions, 3
+        /// offsets and 3 seeds per manifest, a subset of the full run's cases). With `ci`, the
+        /// results and the report go to RESULTS/ci and RESULTS/ci/paper unless --results or
+        /// --paper is given.
+        #[arg(long, value_enum, default_value_t = ProfileArg::Full)]
+        profile: ProfileArg,
     },
     /// Rebuild the tables, figures and paper/REPRODUCTION.md with its pages (and with --html
     /// the site paper/site) from the stored run logs, without solving anything.
@@ -190,6 +197,25 @@ pub struct ReproduceDirs {
     pub compare: Option<Vec<String>>,
 }
 
+/// The run profiles of `reproduce --profile`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum ProfileArg {
+    /// Every case of every manifest.
+    Full,
+    /// A continuous-integration size ([`Profile::CI`]).
+    Ci,
+}
+
+impl ProfileArg {
+    /// The harness profile.
+    pub fn profile(self) -> Profile {
+        match self {
+            Self::Full => Profile::FULL,
+            Self::Ci => Profile::CI,
+        }
+    }
+}
+
 /// A tag name from the command line.
 fn parse_tag(text: &str) -> Result<Tag, String> {
     Tag::parse(text).map_err(|e| e.to_string())
@@ -210,6 +236,7 @@ impl ReproduceDirs {
                 .compare
                 .as_ref()
                 .and_then(|p| <[String; 2]>::try_from(p.clone()).ok()),
+            profile: Profile::FULL,
         }
     }
 }
@@ -262,12 +289,24 @@ pub fn execute(cli: &Cli, out: &mut dyn Write) -> Result<(), Error> {
             no_cache,
             threads,
             tag,
+            profile,
         } => {
-            let options = ReproduceOptions {
+            let mut options = ReproduceOptions {
                 threads: *threads,
                 tag: tag.clone(),
+                profile: profile.profile(),
                 ..dirs.options(!*no_cache)
             };
+            // A smaller profile never writes over the full run's results and report.
+            if *profile != ProfileArg::Full {
+                let sub = options.results.join(profile.profile().name);
+                if options.paper == Path::new("paper") {
+                    options.paper = sub.join("paper");
+                }
+                if options.results == Path::new("results") {
+                    options.results = sub;
+                }
+            }
             crate::reproduce(&options, &registry, out)
         }
         Command::Report { dirs } => crate::report(&dirs.options(true), &registry, out),

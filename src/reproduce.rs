@@ -19,8 +19,8 @@ use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 use bcbench_harness::{
-    Error, Manifest, PluginKind, REPORT_INDEX, REPORT_SET_FILE, Registry, RunRecord, Status, Store,
-    progress_bar, run_experiment, with_threads,
+    Error, Manifest, PluginKind, Profile, REPORT_INDEX, REPORT_SET_FILE, Registry, RunRecord,
+    Status, Store, progress_bar, run_experiment, with_threads,
 };
 use bcbench_report::{
     Doc, FigureFile, FigureLink, Report, ReportError, TableFiles, write_markdown, write_site,
@@ -53,6 +53,8 @@ pub struct ReproduceOptions {
     /// The stored tags (BASE, NEW) the site's compare page compares [default: the two newest
     /// by their recorded time, the older as BASE].
     pub compare: Option<[String; 2]>,
+    /// How much of each manifest runs ([`Profile::FULL`]: all of it).
+    pub profile: Profile,
 }
 
 impl Default for ReproduceOptions {
@@ -67,6 +69,7 @@ impl Default for ReproduceOptions {
             tag: None,
             html: false,
             compare: None,
+            profile: Profile::FULL,
         }
     }
 }
@@ -82,6 +85,10 @@ pub const EXPERIMENTS: [&str; 6] = [
     BEYOND_EXPERIMENTS[1],
     BEYOND_EXPERIMENTS[2],
 ];
+
+/// The file under the results directory where [`reproduce`] writes each study's case count
+/// and wall time (CSV: experiment, cases, computed, cache_hits, wall_s).
+pub const TIMES_FILE: &str = "reproduce-times.csv";
 
 /// The title of the report's last part, the studies the paper does not make; each study
 /// module writes its own sections in it.
@@ -211,8 +218,11 @@ pub fn reproduce(
                 .copied()
                 .filter(|name| path(name).is_file()),
         )
-        .map(|name| Manifest::load(&path(name), registry))
+        .map(|name| Manifest::load(&path(name), registry).map(|m| m.profiled(&options.profile)))
         .collect::<Result<Vec<_>, _>>()?;
+    if !options.profile.is_full() {
+        writeln!(out, "{}", options.profile.describe())?;
+    }
     // An existing tag stops the run before any case.
     let tags = options.results.join(bcbench_harness::TAGS_DIR);
     let mut stage = (options.tag.as_ref())
@@ -220,6 +230,7 @@ pub fn reproduce(
         .transpose()?;
     let start = Instant::now();
     let mut beyond_s = 0.0;
+    let mut times = String::from("experiment,cases,computed,cache_hits,wall_s\n");
     for manifest in &manifests {
         let name = &manifest.experiment.name;
         let dir = options.results.join(name);
@@ -248,6 +259,13 @@ pub fn reproduce(
             stage.add(&dir)?;
         }
         let ok = runs.iter().filter(|r| r.0.status == Status::Ok).count();
+        times.push_str(&format!(
+            "{name},{},{},{},{:.2}\n",
+            runs.len(),
+            stats.computed,
+            stats.hits,
+            t.elapsed().as_secs_f64()
+        ));
         writeln!(
             out,
             "{name:<12} {:>4} cases ({ok} ok): {:>4} computed, {:>4} from the cache, {:>7.2} s -> {}",
@@ -263,6 +281,17 @@ pub fn reproduce(
         "experiments: {:.2} s in all, {beyond_s:.2} s of them for the studies beyond the paper",
         start.elapsed().as_secs_f64()
     )?;
+    // The wall time of each study, for paper/PERFORMANCE.md (cache hits make a study fast:
+    // the `computed` column says how much of it was solved).
+    let times_file = options.results.join(TIMES_FILE);
+    std::fs::create_dir_all(&options.results)
+        .and_then(|()| std::fs::write(&times_file, times))
+        .map_err(|source| {
+            Error::Output(bcbench_harness::OutputError::Io {
+                path: times_file,
+                source,
+            })
+        })?;
     if let (Some(stage), Some(tag)) = (stage, &options.tag) {
         let at = stage.commit(registry.code_version())?;
         writeln!(out, "tagged `{tag}`: {}", at.display())?;
@@ -400,6 +429,7 @@ mod tests {
             tag: None,
             html: true,
             compare: None,
+            profile: Profile::FULL,
         };
         let registry = crate::registry().unwrap();
         let mut out = Vec::new();

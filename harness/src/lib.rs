@@ -52,7 +52,7 @@ pub use limits::{LimitError, LimitSetting, Limits, limits, set_limits};
 pub use lock::{
     DirLock, LOCK_FILE, UNREADABLE_LOCK_GRACE_S, clean_dead_temporaries, host_name, pid_alive,
 };
-pub use manifest::{ExperimentInfo, MAX_MANIFEST_BYTES, Manifest, ManifestError};
+pub use manifest::{ExperimentInfo, MAX_MANIFEST_BYTES, Manifest, ManifestError, Profile};
 pub use mcap_log::{
     FIELDS_TOPIC, LogError, LoggedRun, METADATA_NAME, PROBE_KIND, RUNS_TOPIC, decode_log,
     decode_metadata, encode_log, encode_log_with, inspect, point_cloud_schema, read_log,

@@ -15,7 +15,8 @@ use std::path::{Path, PathBuf};
 
 use crate::{
     EXPERIMENT_KEY, Error, InputError, InputKind, MANIFEST_HASH_KEY, Manifest, OUTPUTS_FILE,
-    OutDirError, OutputSet, RUN_FILES, Registry, SHARD_FILE, manifest_hash, plan, read_input,
+    OutDirError, OutputSet, Profile, RUN_FILES, Registry, SHARD_FILE, manifest_hash, plan,
+    read_input,
 };
 
 /// The kind of input a file of a run set is, by its name.
@@ -236,6 +237,25 @@ pub fn check_results(
         let manifest = Manifest::load(&file, registry)?;
         let cases = manifest.cases();
         let expected = manifest_hash(plan(&cases, registry).iter().map(|e| e.case_id.as_str()));
+        // Runs of a smaller profile of the manifest (`reproduce --profile`) are bound to it.
+        let profiled = (set.manifest_hash != expected)
+            .then(|| {
+                Profile::SMALLER.iter().find(|p| {
+                    let cases = manifest.profiled(p).cases();
+                    let hash =
+                        manifest_hash(plan(&cases, registry).iter().map(|e| e.case_id.as_str()));
+                    set.manifest_hash == hash
+                })
+            })
+            .flatten();
+        if let Some(p) = profiled {
+            warnings.push(format!(
+                "{}: the runs are of {} at {}",
+                dir.display(),
+                file.display(),
+                p.describe()
+            ));
+        }
         let outputs = dir.join(OUTPUTS_FILE);
         if set.experiment != manifest.experiment.name {
             return Err(inconsistent(
@@ -251,7 +271,7 @@ pub fn check_results(
             )
             .into());
         }
-        if set.manifest_hash != expected {
+        if set.manifest_hash != expected && profiled.is_none() {
             return Err(inconsistent(
                 outputs,
                 format!(

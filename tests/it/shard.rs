@@ -97,6 +97,7 @@ fn report_and_reproduce_read_merged_directories() {
         tag: None,
         html: false,
         compare: None,
+        profile: bcbench_harness::Profile::FULL,
     };
     // Each experiment in two shards sharing results/cache, merged into results/<name>; the
     // reviewer's studies where the tiny set has them.
@@ -403,4 +404,33 @@ fn a_log_of_a_changed_manifest_is_refused_naming_both_hashes() {
             && e.contains("sets.toml"),
         "{e}"
     );
+}
+
+#[test]
+fn runs_of_the_ci_profile_are_bound_to_their_manifest_with_a_warning() {
+    let registry = registry();
+    let (dir, experiments, path, _) = experiments_dir("shard-profile", &registry);
+    // Five grids: the ci profile keeps the four coarsest.
+    let text = std::fs::read_to_string(&path)
+        .unwrap()
+        .replace("n = [7, 9, 11]", "n = [7, 9, 11, 13, 15]");
+    std::fs::write(&path, &text).unwrap();
+    let manifest = Manifest::load(&path, &registry).unwrap();
+    let results = dir.join("results");
+    let ci = manifest.profiled(&bcbench_harness::Profile::CI);
+    assert_eq!(ci.resolutions.len(), 4);
+    run_experiment(&ci, &registry, &results.join("sets"), None, None).unwrap();
+    let warnings = check_results(&experiments, &results, &["sets"], &registry).unwrap();
+    assert!(
+        warnings.iter().any(|w| w.contains("profile ci")),
+        "{warnings:?}"
+    );
+    // Three of the five grids are no profile of the manifest: refused.
+    let mut three = manifest.clone();
+    three.resolutions.truncate(3);
+    run_experiment(&three, &registry, &results.join("sets"), None, None).unwrap();
+    let e = check_results(&experiments, &results, &["sets"], &registry)
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("now has manifest hash"), "{e}");
 }

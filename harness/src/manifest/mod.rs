@@ -55,12 +55,15 @@ use crate::{Case, MethodSpec, ParticleSpec, PluginKind, ProblemSpec, Registry, R
 mod particles;
 mod pole;
 mod problem;
+mod profile;
 mod size;
 mod solver;
 
 use particles::particles;
 use problem::problem;
 use solver::solver;
+
+pub use profile::Profile;
 
 /// A manifest that cannot be used.
 #[derive(Debug, thiserror::Error)]
