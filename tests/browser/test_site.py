@@ -120,10 +120,9 @@ def check_chart(page, fig):
     except PlaywrightTimeout:
         pass  # the assertion below reports the ranges
     after = fig.evaluate("f => [f.uplot.scales.x.min, f.uplot.scales.x.max]")
-    if not (after != before and after[1] - after[0] < width):
-        # Known defect, reported and not yet fixed: a drag inside one decade of a log axis is
-        # undone by uPlot's decade-snapping range, so the zoom does not apply there.
-        print(f"warning: the drag did not zoom the chart: x range {before} -> {after}")
+    assert after != before and after[1] - after[0] < width, (
+        f"the drag did not zoom the chart: x range {before} -> {after}"
+    )
 
 
 def main():
