@@ -1,7 +1,9 @@
 //! The part "Which wall treatment?": every registered boundary treatment with every interior
-//! scheme on the box, the triangle, the quarter disc and the pentagon
-//! (`experiments/treatments.toml`, regular particles, n = 21, 41, 81) and on 20 perturbed
-//! layouts at n = 41 (`experiments/treatments-noisy.toml`).
+//! scheme on the box, the triangle, the quarter disc and the pentagon (Taylor–Green), and on
+//! the problems that separate treatments (a skew solution on the box, a convex off-lattice
+//! hexagon, a disc and a sector, Neumann and mixed data) (`experiments/treatments.toml`,
+//! regular particles, n = 21, 41, 81) and on 20 perturbed layouts at n = 41
+//! (`experiments/treatments-noisy.toml`).
 //!
 //! Entry points: [`STUDIES`], [`load`], [`tables`], [`section`], and the figure
 //! [`crate::figures::cost_figure`].
@@ -345,7 +347,11 @@ pub fn section(
         out,
         "Every registered boundary treatment with every interior scheme, on the same particles, \
          solver and metrics: the Taylor–Green pressure (Section 3) with its exact Neumann data \
-         on the box, the triangle, the quarter disc and the conformance battery's pentagon. \
+         on the box, the triangle, the quarter disc and the conformance battery's pentagon; \
+         then, since Taylor–Green has q = 0 on every wall and is even about each, a skew \
+         solution with non-zero Neumann data on every wall and no symmetry about any, on the \
+         box, a convex hexagon off the lattice (Neumann and mixed data), a disc, and a sector \
+         with mixed data (experiments/treatments.toml lists them). \
          Regular particles: {} runs ({} ok, {} failed, {} declined); 20 perturbed layouts: {} \
          runs ({} ok, {} failed, {} declined). A declined pair names the capability the \
          treatment lacks; the known limitations are explained in the plugin READMEs. One \

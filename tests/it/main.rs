@@ -14,5 +14,6 @@ mod fuzz;
 mod layouts;
 mod manifest_errors;
 mod pair_orders;
+mod problems;
 mod set_faults;
 mod shard;
