@@ -157,7 +157,7 @@ pub fn build_report(
     })?;
     // The part of our own studies comes last, so the paper's sections stay as they were.
     let mut beyond_doc = Doc::new("beyond", BEYOND_TITLE);
-    let beyond = beyond::build(&mut beyond_doc, results, paper)?;
+    let beyond = beyond::build(&mut beyond_doc, results, paper, natural)?;
     reviewer::section(&mut beyond_doc, &reviewer, &studies, &reference, &figures)?;
     let beyond_part = beyond_doc.finish();
     table_files.extend(beyond.tables);

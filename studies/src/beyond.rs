@@ -7,7 +7,7 @@
 //!   regular lattice, so every error is the wall treatment's and its slope is the
 //!   treatment's own order; on both lattice layouts and four shapes.
 //! - `placement`: 20 seeded random lattice offsets per spacing on two shapes with concave
-//!   corners: the spread of the error with where the lattice sits.
+//!   corners and a convex hexagon: the spread of the error with where the lattice sits.
 //!
 //! Entry point: [`build`]. Each part is left out when its log is missing, and the whole
 //! section when all three are: the report is then what it was without them.
@@ -24,7 +24,7 @@ use crate::figures::{
     Backend, Drawn, FigureFile, Page, Plot, extent, frame, legend, mesh, render, sci, tick,
 };
 use crate::{RunRecord, Status};
-use bcbench_core::global_order;
+use bcbench_core::{Layout, global_order};
 use bcbench_report::{Doc, FigureLink};
 use bcbench_report::{Table, TableFiles};
 
@@ -36,6 +36,10 @@ type Points = Vec<(f64, f64)>;
 
 /// One panel of a figure: its title and its series (label, colour index, dashed, points).
 type Panel = (String, Vec<(String, usize, bool, Points)>);
+
+/// The SPH-community treatments: their runs of the treatments study, on their natural layout,
+/// are set against the exact floor too.
+const SPH_COMMUNITY: [&str; 4] = ["adami", "mdbc", "ghost", "mirror"];
 
 /// Relative errors below this are round-off: the solution is reproduced.
 const ROUND_OFF: f64 = 1e-12;
@@ -74,6 +78,15 @@ fn median(v: &mut [f64]) -> f64 {
     }
 }
 
+/// Why a run was not solved, for a table's status column: a declined run (the treatment does
+/// not support the problem) says so with its reason, apart from failures.
+fn not_solved(r: &RunRecord) -> String {
+    match r.status {
+        Status::Skipped => format!("declined: {}", r.message),
+        _ => format!("{}: {}", r.status.as_str(), r.message),
+    }
+}
+
 fn same_dr(a: Option<f64>, b: Option<f64>) -> bool {
     matches!((a, b), (Some(a), Some(b)) if (a - b).abs() <= 1e-12 * a.abs())
 }
@@ -102,8 +115,15 @@ impl Beyond {
 }
 
 /// Writes the part's introduction and its first three sections (8.1 to 8.3) to `out` from
-/// the logs under `results`, and their tables and figures under `paper`.
-pub fn build(out_doc: &mut Doc, results: &Path, paper: &Path) -> Result<Beyond, ReportError> {
+/// the logs under `results`, and their tables and figures under `paper`. `natural` gives the
+/// layout each boundary treatment declares natural
+/// ([`bcbench_harness::Registry::natural_layout`]).
+pub fn build(
+    out_doc: &mut Doc,
+    results: &Path,
+    paper: &Path,
+    natural: &dyn Fn(&str) -> Layout,
+) -> Result<Beyond, ReportError> {
     let floor = load(results, "exact-floor")?;
     let order = load(results, "boundary-order")?;
     let placement = load(results, "placement")?;
@@ -132,14 +152,18 @@ pub fn build(out_doc: &mut Doc, results: &Path, paper: &Path) -> Result<Beyond, 
     if let Some(floor) = &floor {
         let conv = load(results, "convergence")?.unwrap_or_default();
         let shapes = load(results, "shapes")?.unwrap_or_default();
-        let t = floor_table(floor, &conv, &shapes);
+        let treatments = load(results, "treatments")?.unwrap_or_default();
+        let t = floor_table(floor, &[&conv, &shapes], &treatments, natural);
         text.section("8.1 The exact floor");
         text.push_str(
             "The `exact` treatment continues the lattice past the wall with ghosts carrying the \
              exact solution: no wall condition is discretised, and its error is the interior \
              scheme's alone. Each error of the comparison tables (the Neumann box of Table 1, \
              the triangle and the quarter disc of Section 3.3) is divided by this floor, same \
-             interior and grid: a ratio near 1 means the wall adds nothing.\n\n",
+             interior and grid: a ratio near 1 means the wall adds nothing. The SPH-community \
+             treatments (adami, mdbc, ghost, mirror) enter with their runs of the treatments \
+             study (Section 7) on the same problems, on their natural layout, against the \
+             floor on that layout (that study's `exact` runs for the cell-centred one).\n\n",
         );
         text.table(&t);
         out.tables.push(t.write(&tables_dir)?);
@@ -166,10 +190,13 @@ pub fn build(out_doc: &mut Doc, results: &Path, paper: &Path) -> Result<Beyond, 
         text.section("8.3 Where the lattice sits");
         text.push_str(
             "The lattice is shifted by 20 seeded random offsets in [0, 1)² (units of dr, the \
-             same offsets at every spacing) on the conformance battery's pentagon and on an \
-             L-shape, with Neumann and with mixed data. Per treatment, shape and spacing: the \
-             median relative L2 error over the offsets and the ratio of the largest to the \
-             median; per treatment and shape, the order of the median.\n\n",
+             same offsets at every spacing) on the conformance battery's pentagon, on an \
+             L-shape and on a convex hexagon with every edge oblique, with Neumann and with \
+             mixed data. The SPH-community treatments (adami, mdbc, ghost, mirror) decline the \
+             concave corners of the first two and meet LRBP on the hexagon. Per treatment, \
+             shape and spacing: the median relative L2 error over the offsets and the ratio of \
+             the largest to the median; per treatment and shape, the order of the median. A \
+             treatment that declines a shape has one row, with its reason.\n\n",
         );
         text.table(&t);
         text.push_str(&placement_findings(&stats));
@@ -179,13 +206,39 @@ pub fn build(out_doc: &mut Doc, results: &Path, paper: &Path) -> Result<Beyond, 
     Ok(out)
 }
 
-/// One row per comparison-table run with a floor: `e / e_exact`.
-fn floor_table(floor: &[RunRecord], conv: &[RunRecord], shapes: &[RunRecord]) -> Table {
+/// One row per comparison-table run with a floor (`e / e_exact`): the runs of `tables`, and
+/// those of the SPH-community treatments in the treatments study on the floor study's
+/// problems and interiors and on each one's natural layout.
+fn floor_table(
+    floor: &[RunRecord],
+    tables: &[&[RunRecord]],
+    treatments: &[RunRecord],
+    natural: &dyn Fn(&str) -> Layout,
+) -> Table {
     let ok = |r: &&RunRecord| r.status == Status::Ok && r.l2.is_some();
-    let (mut problem, mut method, mut n) = (Vec::new(), Vec::new(), Vec::new());
+    let in_floor = |r: &&RunRecord| {
+        floor.iter().any(|f| {
+            f.shape == r.shape
+                && f.solution == r.solution
+                && f.bc == r.bc
+                && f.interior == r.interior
+        })
+    };
+    let sph = treatments
+        .iter()
+        .filter(|r| SPH_COMMUNITY.contains(&r.boundary.as_str()))
+        .filter(|r| natural(&r.boundary).as_str() == r.layout)
+        .filter(in_floor);
+    let floors: Vec<&RunRecord> = floor
+        .iter()
+        .chain(treatments.iter().filter(|r| r.boundary == "exact"))
+        .filter(ok)
+        .collect();
+    let (mut problem, mut method, mut layout, mut n) =
+        (Vec::new(), Vec::new(), Vec::new(), Vec::new());
     let (mut e, mut ef, mut ratio) = (Vec::new(), Vec::new(), Vec::new());
-    for r in conv.iter().chain(shapes).filter(ok) {
-        let Some(f) = floor.iter().filter(ok).find(|f| {
+    for r in tables.iter().copied().flatten().chain(sph).filter(ok) {
+        let Some(f) = floors.iter().find(|f| {
             f.shape == r.shape
                 && f.solution == r.solution
                 && f.bc == r.bc
@@ -199,6 +252,7 @@ fn floor_table(floor: &[RunRecord], conv: &[RunRecord], shapes: &[RunRecord]) ->
         let (a, b) = (r.l2.unwrap_or(f64::NAN), f.l2.unwrap_or(f64::NAN));
         problem.push(r.problem.clone());
         method.push(r.label.clone());
+        layout.push(r.layout.clone());
         n.push(r.n.or(f.n));
         e.push(Some(a));
         ef.push(Some(b));
@@ -210,6 +264,7 @@ fn floor_table(floor: &[RunRecord], conv: &[RunRecord], shapes: &[RunRecord]) ->
     )
     .text("problem", problem)
     .text("method", method)
+    .text("layout", layout)
     .count("n", n)
     .float("L2", e)
     .float("L2 exact floor", ef)
@@ -255,7 +310,7 @@ fn order_table(runs: &[RunRecord]) -> (Table, Vec<OrderGroup>) {
         };
         match (r.status, r.n, r.dr, r.l2) {
             (Status::Ok, Some(n), Some(dr), Some(l2)) => groups[k].points.push((n, dr, l2)),
-            _ => groups[k].message = format!("{}: {}", r.status.as_str(), r.message),
+            _ => groups[k].message = not_solved(r),
         }
     }
     let mut ns: Vec<u64> = groups
@@ -326,7 +381,7 @@ fn order_verdicts(groups: &[OrderGroup]) -> String {
          | treatment | data | layout | series | order min | order median | order max |\n\
          |:---|:---|:---|---:|---:|---:|---:|\n",
     );
-    for b in ["lrbp", "vpm", "mirror"] {
+    for b in ["lrbp", "vpm", "mirror", "adami", "mdbc", "ghost"] {
         for bc in ["neumann", "dirichlet"] {
             for layout in ["vertex-centred", "cell-centred"] {
                 let [lo, med, hi, count] = order_range(groups, b, bc, Some(layout));
@@ -556,7 +611,7 @@ fn placement_stats(runs: &[RunRecord]) -> Vec<Placement> {
                     (Status::Ok, Some(l2)) => e.1.push(l2),
                     _ => {
                         if message.is_empty() {
-                            message = format!("{}: {}", r.status.as_str(), r.message);
+                            message = not_solved(r);
                         }
                     }
                 }
@@ -589,6 +644,19 @@ fn placement_table(runs: &[RunRecord]) -> (Table, Vec<Placement>) {
     let (mut med, mut ratio, mut solved, mut order, mut status) =
         (Vec::new(), Vec::new(), Vec::new(), Vec::new(), Vec::new());
     for s in &stats {
+        // A treatment that declines the problem gets one row with its reason, not one per grid.
+        if s.grids.iter().all(|g| g.4 == 0) {
+            let runs: usize = s.grids.iter().map(|g| g.5).sum();
+            problem.push(s.problem.clone());
+            label.push(s.label.clone());
+            n.push(None);
+            med.push(None);
+            ratio.push(None);
+            solved.push(format!("0/{runs}"));
+            order.push(None);
+            status.push(s.message.clone());
+            continue;
+        }
         for g in &s.grids {
             problem.push(s.problem.clone());
             label.push(s.label.clone());
@@ -627,7 +695,8 @@ fn placement_findings(stats: &[Placement]) -> String {
         "| problem | method | max/median, worst grid | order of the median | done-when |\n\
          |:---|:---|---:|---:|:---|\n",
     );
-    for s in stats.iter().filter(|s| s.boundary == "lrbp") {
+    // Every treatment that solved the problem; the done-when is LRBP's.
+    for s in stats.iter().filter(|s| s.grids.iter().any(|g| g.4 > 0)) {
         let worst = s
             .grids
             .iter()
@@ -643,7 +712,11 @@ fn placement_findings(stats: &[Placement]) -> String {
             s.label,
             fmt_f(worst),
             fmt_f(s.order),
-            if pass { "met" } else { "not met" }
+            match (s.boundary == "lrbp", pass) {
+                (false, _) => "–",
+                (true, true) => "met",
+                (true, false) => "not met",
+            }
         );
     }
     let _ = writeln!(
@@ -728,3 +801,7 @@ fn placement_figure(runs: &[RunRecord], dir: &Path) -> Result<Option<FigureFile>
          dot, the median as a line.",
     )?))
 }
+
+#[cfg(test)]
+#[path = "beyond_tests.rs"]
+mod tests;
