@@ -2,8 +2,9 @@
 //! and findings in numbers.
 //!
 //! - convergence under perturbation (`perturbed-convergence-{1,2,3}`, noise 0.1–0.3 dr, and
-//!   the regular grids of `convergence`): the mean error over seeds with its bootstrap band,
-//!   and the fitted order of the mean;
+//!   the regular grids of `convergence`; `perturbed-convergence-cell`, the SPH-community
+//!   treatments on their cell-centred layout at 0.1 dr): the mean error over seeds with its
+//!   bootstrap band, and the fitted order of the mean;
 //! - the sensitivity of LRBP to R/h, h/dr, r_e and the band margin (`sensitivity`,
 //!   `sensitivity-re`);
 //! - the pressure gradient at the wall (`grad_l2`) and the matrices (`cond_est`,
@@ -30,11 +31,12 @@ use bcbench_report::{Doc, FigureLink};
 use bcbench_sun2023::{PaperLevels, Reference, ReferenceError};
 
 /// The experiments of the reviewer's studies, run by `reproduce` after the paper's.
-pub const REVIEWER_EXPERIMENTS: [&str; 9] = [
+pub const REVIEWER_EXPERIMENTS: [&str; 10] = [
     "conditioning",
     "perturbed-convergence-1",
     "perturbed-convergence-2",
     "perturbed-convergence-3",
+    NATURAL_PERTURBED,
     "sensitivity",
     "sensitivity-re",
     "vpm-dummy",
@@ -44,6 +46,16 @@ pub const REVIEWER_EXPERIMENTS: [&str; 9] = [
 
 /// The methods of the perturbation study.
 const PERTURBED_METHODS: [&str; 3] = ["MPS-LRBP", "MPS-VPM", "MPS-MIRROR"];
+
+/// The perturbation study of the SPH-community treatments on their natural (cell-centred)
+/// layout, at 0.1 dr.
+const NATURAL_PERTURBED: &str = "perturbed-convergence-cell";
+
+/// The methods of [`NATURAL_PERTURBED`].
+const NATURAL_METHODS: [&str; 4] = ["MPS-ADAMI", "MPS-MDBC", "MPS-GHOST", "MPS-MIRROR"];
+
+/// The noise of [`NATURAL_PERTURBED`], in units of dr.
+const NATURAL_NOISE: f64 = 0.1;
 
 /// The grids of the perturbation study (the regular ones are taken from `convergence`).
 const PERTURBED_GRIDS: [u64; 4] = [21, 41, 81, 161];
@@ -169,6 +181,28 @@ fn curve(label: &str, points: &[Mean]) -> Curve {
             .map(|m| (m.dr, m.mean, (m.count > 1).then_some((m.lo, m.hi))))
             .collect(),
     }
+}
+
+/// One row of the perturbation table: the mean L2 error per grid, the 95% interval at the
+/// finest grid and the order of the mean (nothing when `pts` is empty).
+fn perturbed_row(out: &mut Doc, label: &str, noise: f64, pts: &[Mean]) {
+    if pts.is_empty() {
+        return;
+    }
+    let at = |n: u64| sci(pts.iter().find(|p| p.n == n).map(|p| p.mean));
+    let fine = pts.iter().find(|p| p.n == 161);
+    let band = fine.filter(|p| p.count > 1).map_or("–".into(), |p| {
+        format!("{:.3e} – {:.3e} ({} seeds)", p.lo, p.hi, p.count)
+    });
+    let _ = writeln!(
+        out,
+        "| {label} | {noise} | {} | {} | {} | {} | {band} | {} |",
+        at(21),
+        at(41),
+        at(81),
+        at(161),
+        num(order(pts))
+    );
 }
 
 fn num(v: Option<f64>) -> String {
@@ -305,10 +339,18 @@ pub fn figures(
     let panels = perturbed(rev, &conv)
         .into_iter()
         .map(|(noise, runs)| {
-            let curves = PERTURBED_METHODS
+            let mut curves: Vec<Curve> = PERTURBED_METHODS
                 .iter()
                 .map(|m| curve(m, &means(&runs, m, |r| r.l2)))
                 .collect();
+            if noise == NATURAL_NOISE {
+                let cell = rev.ok(NATURAL_PERTURBED);
+                curves.extend(
+                    NATURAL_METHODS
+                        .iter()
+                        .map(|m| curve(&format!("{m} cell-centred"), &means(&cell, m, |r| r.l2))),
+                );
+            }
             panel(
                 &format!("noise {noise} dr"),
                 "mean L2 error (Eq. 29)",
@@ -320,7 +362,7 @@ pub fn figures(
         &Lines { title: "Convergence under perturbation (Neumann box, mean over 20 seeds, 95% bootstrap band)".into(), panels },
         dir,
         "beyond-perturbed-convergence",
-        "Mean relative L2 error against dr per treatment (MPS interior) for particles perturbed by 0, 0.1, 0.2 and 0.3 dr; each point is the mean over 20 seeds (one layout at noise 0), the band its 95% bootstrap interval.",
+        "Mean relative L2 error against dr per treatment (MPS interior) for particles perturbed by 0, 0.1, 0.2 and 0.3 dr; each point is the mean over 20 seeds (one layout at noise 0), the band its 95% bootstrap interval. At 0.1 dr the SPH-community treatments also appear on their natural cell-centred layout (experiments/perturbed-convergence-cell.toml, 10 seeds).",
     )?);
 
     // Sensitivity: one figure per parameter, L2 and grad_l2.
@@ -510,25 +552,16 @@ pub fn section(
     );
     for m in PERTURBED_METHODS {
         for (noise, runs) in perturbed(rev, &conv) {
-            let pts = means(&runs, m, |r| r.l2);
-            if pts.is_empty() {
-                continue;
-            }
-            let at = |n: u64| sci(pts.iter().find(|p| p.n == n).map(|p| p.mean));
-            let fine = pts.iter().find(|p| p.n == 161);
-            let band = fine.filter(|p| p.count > 1).map_or("–".into(), |p| {
-                format!("{:.3e} – {:.3e} ({} seeds)", p.lo, p.hi, p.count)
-            });
-            let _ = writeln!(
-                out,
-                "| {m} | {noise} | {} | {} | {} | {} | {band} | {} |",
-                at(21),
-                at(41),
-                at(81),
-                at(161),
-                num(order(&pts))
-            );
+            perturbed_row(out, m, noise, &means(&runs, m, |r| r.l2));
         }
+    }
+    let cell = rev.ok(NATURAL_PERTURBED);
+    let natural: Vec<(&str, Vec<Mean>)> = NATURAL_METHODS
+        .iter()
+        .map(|m| (*m, means(&cell, m, |r| r.l2)))
+        .collect();
+    for (m, pts) in &natural {
+        perturbed_row(out, &format!("{m} (cell-centred)"), NATURAL_NOISE, pts);
     }
     out.push('\n');
     let orders: BTreeMap<(String, u64), Option<f64>> = PERTURBED_METHODS
@@ -574,6 +607,39 @@ pub fn section(
         o("MPS-MIRROR", 3),
         ratios.join(", "),
     );
+    if natural.iter().any(|(_, p)| !p.is_empty()) {
+        let lrbp = perturbed(rev, &conv)
+            .into_iter()
+            .find(|(noise, _)| *noise == NATURAL_NOISE)
+            .and_then(|(_, runs)| {
+                means(&runs, "MPS-LRBP", |r| r.l2)
+                    .into_iter()
+                    .find(|p| p.n == 161)
+            });
+        let each: Vec<String> = natural
+            .iter()
+            .filter(|(_, p)| !p.is_empty())
+            .map(|(m, p)| {
+                let fine = p.iter().find(|q| q.n == 161);
+                let vs = match (fine, &lrbp) {
+                    (Some(f), Some(l)) => format!(", {:.2} times MPS-LRBP's", f.mean / l.mean),
+                    _ => String::new(),
+                };
+                format!(
+                    "{m} order {}, mean at n = 161 {}{vs}",
+                    num(order(p)),
+                    sci(fine.map(|q| q.mean))
+                )
+            })
+            .collect();
+        let _ = writeln!(
+            out,
+            "On their natural cell-centred layout at {NATURAL_NOISE} dr \
+             (experiments/{NATURAL_PERTURBED}.toml, 10 seeds per grid; MPS-LRBP on its own \
+             vertex-centred layout, 20 seeds): {}.\n",
+            each.join("; ")
+        );
+    }
     figure(out, figures, "beyond-perturbed-convergence");
 
     // 2. Sensitivity.
