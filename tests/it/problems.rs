@@ -83,8 +83,8 @@ fn the_skew_solution_has_neumann_data_and_no_symmetry_on_every_wall() {
             checked += 1;
         }
     }
-    // The regular half has five such problems and the noisy half three.
-    assert_eq!(checked, 8, "the skew problems of the treatments studies");
+    // The regular half has five such problems and the noisy half two.
+    assert_eq!(checked, 7, "the skew problems of the treatments studies");
 }
 
 /// The smallest distance, in units of the spacing, of `v`'s lattice coordinates from a site.
@@ -150,7 +150,7 @@ fn the_convex_polygons_are_off_the_lattice() {
             checked += 1;
         }
     }
-    // The hexagon with Neumann and mixed data in both halves of the treatments study, and
-    // with Neumann data in the placement study.
-    assert_eq!(checked, 5, "the convex polygons of the studies");
+    // The hexagon with Neumann and mixed data in the regular half of the treatments study,
+    // with mixed data in the noisy half and with Neumann data in the placement study.
+    assert_eq!(checked, 4, "the convex polygons of the studies");
 }
