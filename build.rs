@@ -32,8 +32,11 @@ struct Found {
 /// The values each key of a known limitation may take (`None`: free text). They are the
 /// conformance battery's names (`harness/src/check/battery.rs`); a typo is a build error.
 const LIMITATION_KEYS: [(&str, Option<&[&str]>); 6] = [
-    ("check", Some(&["convergence", "robustness"])),
-    ("shape", Some(&["box", "triangle", "polygon"])),
+    ("check", Some(&["convergence", "robustness", "sharp"])),
+    (
+        "shape",
+        Some(&["box", "triangle", "polygon", "wedge", "channel"]),
+    ),
     ("solution", Some(&["quadratic", "taylor-green", "exp-sin"])),
     ("bc", Some(&["neumann", "dirichlet"])),
     ("reason", None),
@@ -101,6 +104,7 @@ fn limitations(meta: &toml::Value, kind: &str, manifest: &Path) -> Result<Vec<St
         };
         let check = match required("check")?.as_str() {
             "convergence" => "bcbench_harness::CheckKind::Convergence",
+            "sharp" => "bcbench_harness::CheckKind::Sharp",
             _ => "bcbench_harness::CheckKind::Robustness",
         };
         let reason = required("reason")?;

@@ -10,7 +10,7 @@ use std::sync::Arc;
 
 use bcbench_core::{
     ConditionKind, Domain, Error, ExactSolution, Expression, GeometryError, Layout, Particles,
-    Problem, TaylorGreen, Vec2, shapes,
+    Problem, RandomShape, TaylorGreen, Vec2, shapes,
 };
 use serde::{Deserialize, Serialize};
 
@@ -61,6 +61,9 @@ pub enum ShapeSpec {
         /// End angle (radians).
         theta1: f64,
     },
+    /// A seeded random polygon, with arcs, in the square `[0, 2π]²`
+    /// ([`bcbench_core::RandomShape`]).
+    Random(RandomShape),
 }
 
 fn point(p: [f64; 2]) -> Vec2 {
@@ -69,7 +72,14 @@ fn point(p: [f64; 2]) -> Vec2 {
 
 impl ShapeSpec {
     /// The shape kinds a manifest may name.
-    pub const KINDS: [&'static str; 5] = ["rectangle", "triangle", "polygon", "disc", "sector"];
+    pub const KINDS: [&'static str; 6] = [
+        "rectangle",
+        "triangle",
+        "polygon",
+        "disc",
+        "sector",
+        "random",
+    ];
 
     /// The kind, as written in manifests.
     pub fn kind(&self) -> &'static str {
@@ -79,6 +89,7 @@ impl ShapeSpec {
             Self::Polygon { .. } => "polygon",
             Self::Disc { .. } => "disc",
             Self::Sector { .. } => "sector",
+            Self::Random(_) => "random",
         }
     }
 
@@ -98,6 +109,7 @@ impl ShapeSpec {
                 theta0,
                 theta1,
             } => shapes::sector(point(*centre), *radius, *theta0, *theta1),
+            Self::Random(r) => r.generate(),
         }
     }
 
@@ -105,7 +117,8 @@ impl ShapeSpec {
     /// rectangle's `bottom`, `right`, `top`, `left`; a triangle's or polygon's edges by their
     /// end points in the order listed (`(0, 0)→(1, 0)` is the edge from vertex 0 to vertex 1,
     /// whichever way round the vertices run); the sector's `radius at theta0`, `arc`,
-    /// `radius at theta1`; the disc's `circle`.
+    /// `radius at theta1`; the disc's `circle`; a random shape's `edge 0`, `edge 1`, … in the
+    /// order drawn.
     pub fn piece_names(&self) -> Vec<String> {
         let p = |v: [f64; 2]| format!("({}, {})", v[0], v[1]);
         let edges = |v: &[[f64; 2]]| -> Vec<String> {
@@ -121,6 +134,7 @@ impl ShapeSpec {
             Self::Sector { .. } => ["radius at theta0", "arc", "radius at theta1"]
                 .map(String::from)
                 .into(),
+            Self::Random(r) => (0..r.vertices).map(|i| format!("edge {i}")).collect(),
         }
     }
 
@@ -148,6 +162,7 @@ impl ShapeSpec {
                 "sector(centre={}, radius={radius}, theta0={theta0}, theta1={theta1})",
                 p(*centre)
             ),
+            Self::Random(r) => r.describe(),
         }
     }
 }

@@ -254,6 +254,16 @@ impl Registry {
             .unwrap_or_default()
     }
 
+    /// The sharp-geometry limits the boundary treatment `boundary` declares
+    /// ([`bcbench_core::Capabilities::sharp`]); none when it is not registered or not
+    /// buildable with default parameters (a run then reports why).
+    pub fn sharpness(&self, boundary: &str) -> bcbench_core::Sharpness {
+        self.build_boundary(boundary, &toml::Table::new())
+            .map_or(bcbench_core::Sharpness::ANY, |b| {
+                b.plugin.capabilities().sharp
+            })
+    }
+
     /// The natural layout of the boundary treatment `boundary` and the source it cites for
     /// it ([`bcbench_core::Capabilities::layout_source`]); `None` when it is not registered
     /// or not buildable with default parameters.
@@ -503,7 +513,11 @@ mod tests {
 
     impl BoundaryTreatment for Wall {
         fn capabilities(&self) -> bcbench_core::Capabilities {
-            bcbench_core::Capabilities::all(bcbench_core::Layout::VertexCentred, "test stub")
+            bcbench_core::Capabilities::all(
+                bcbench_core::Layout::VertexCentred,
+                "test stub",
+                bcbench_core::Sharpness::ANY,
+            )
         }
         fn discretise(&self, _: &Setup<'_>) -> Result<Discretisation, Error> {
             Ok(Discretisation::default())

@@ -212,7 +212,7 @@ fn execute(
     let missing = boundary
         .plugin
         .capabilities()
-        .missing_for(&problem, case.particles.noise);
+        .missing_for(&problem, case.particles.noise, dr);
     if !missing.is_empty() {
         return Ok(Outcome::Skipped(format!(
             "`{}` does not support {}",

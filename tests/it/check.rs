@@ -14,13 +14,16 @@ use bcbench_vpm::{Vpm, VpmParams};
 use crate::common::registry;
 
 /// A battery small enough for debug builds: the same checks on the coarser grids `nodes`,
-/// patch tests on 11 nodes, `seeds` robustness runs on `robustness_nodes`.
+/// patch tests on 11 nodes, `seeds` robustness runs on `robustness_nodes`, the sharp checks
+/// at 20 cells across and two offsets.
 fn coarse(nodes: &[usize], robustness_nodes: usize, seeds: u64) -> Battery {
     Battery {
         nodes: nodes.to_vec(),
         patch_nodes: 11,
         robustness_nodes,
         seeds,
+        sharp_cells: 20,
+        sharp_offsets: vec![[0.0, 0.0], [0.5, 0.5]],
         ..Battery::default()
     }
 }
@@ -72,7 +75,7 @@ fn a_registered_pair_gets_every_check_with_a_figure() {
         card.results.iter().map(|r| r.shape.as_str()).collect();
     assert_eq!(
         shapes.into_iter().collect::<Vec<_>>(),
-        ["box", "polygon", "triangle"]
+        ["box", "channel", "polygon", "triangle", "wedge"]
     );
     let text = card.render(ReportFormat::Text);
     assert_eq!(text.matches("\n  patch ").count(), 6, "{text}");
@@ -80,7 +83,7 @@ fn a_registered_pair_gets_every_check_with_a_figure() {
     let md = card.render(ReportFormat::Markdown);
     assert_eq!(
         md.matches("\n| ").count(),
-        1 + 16,
+        1 + 20,
         "header and one row per check: {md}"
     );
 }
@@ -140,7 +143,7 @@ fn declined_checks_are_skipped_with_the_reason() {
     let mut registry = registry();
     registry.add_boundary::<Picky>().unwrap();
     let card = check(&registry, &Pair::new("picky", "mps"), &small());
-    assert_eq!(card.results.len(), 16);
+    assert_eq!(card.results.len(), 20);
     for r in &card.results {
         let reason = r.judgement.verdict.reason().unwrap_or_default();
         if r.bc == "dirichlet" {
@@ -149,7 +152,7 @@ fn declined_checks_are_skipped_with_the_reason() {
                     && reason.contains("`picky` does not support Dirichlet pieces"),
                 "{r:?}"
             );
-        } else if r.shape == "triangle" {
+        } else if r.shape == "triangle" || r.shape == "wedge" {
             assert_eq!(
                 r.judgement.verdict,
                 Verdict::Skipped("unsupported by `picky`: triangles are out of scope".into()),
@@ -163,8 +166,8 @@ fn declined_checks_are_skipped_with_the_reason() {
     let c = card.counts();
     assert_eq!(
         c.skipped,
-        8 + 3,
-        "every Dirichlet check, and the Neumann triangle ones"
+        10 + 4,
+        "every Dirichlet check, and the Neumann triangle and wedge ones"
     );
     let text = card.text();
     assert!(text.contains("reason: `picky` does not support Dirichlet pieces"));

@@ -11,7 +11,11 @@ struct Broken;
 
 impl BoundaryTreatment for Broken {
     fn capabilities(&self) -> bcbench_core::Capabilities {
-        bcbench_core::Capabilities::all(bcbench_core::Layout::VertexCentred, "test stub")
+        bcbench_core::Capabilities::all(
+            bcbench_core::Layout::VertexCentred,
+            "test stub",
+            bcbench_core::Sharpness::ANY,
+        )
     }
     fn discretise(&self, setup: &Setup<'_>) -> Result<Discretisation, Error> {
         let missing = NodeRef::Fluid(setup.particles.len() + 7);
@@ -33,7 +37,11 @@ struct Panicky;
 
 impl BoundaryTreatment for Panicky {
     fn capabilities(&self) -> bcbench_core::Capabilities {
-        bcbench_core::Capabilities::all(bcbench_core::Layout::VertexCentred, "test stub")
+        bcbench_core::Capabilities::all(
+            bcbench_core::Layout::VertexCentred,
+            "test stub",
+            bcbench_core::Sharpness::ANY,
+        )
     }
     fn discretise(&self, setup: &Setup<'_>) -> Result<Discretisation, Error> {
         if setup.particles.len() > 100 {

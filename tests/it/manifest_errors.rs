@@ -195,7 +195,11 @@ struct TunedParams {
 
 impl bcbench_core::BoundaryTreatment for Tuned {
     fn capabilities(&self) -> bcbench_core::Capabilities {
-        bcbench_core::Capabilities::all(bcbench_core::Layout::VertexCentred, "test stub")
+        bcbench_core::Capabilities::all(
+            bcbench_core::Layout::VertexCentred,
+            "test stub",
+            bcbench_core::Sharpness::ANY,
+        )
     }
     fn discretise(
         &self,

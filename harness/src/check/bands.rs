@@ -44,6 +44,9 @@ pub struct Bands {
     /// 0.18) and 1.1 for MPS-VPM (0.27–0.35, mean 0.32); 5 flags only a seed several times
     /// worse than the typical one. Default `5`.
     pub max_spread: f64,
+    /// The largest relative L2 error of a sharp-geometry run (see `sharp`): an error as
+    /// large as the solution itself means the run solved but not the problem. Default `1`.
+    pub max_sharp_error: f64,
 }
 
 impl Default for Bands {
@@ -52,6 +55,7 @@ impl Default for Bands {
             exact: 1e-8,
             min_order: 0.8,
             max_spread: 5.0,
+            max_sharp_error: 1.0,
         }
     }
 }
@@ -149,7 +153,7 @@ fn locate(r: &RunRecord) -> String {
 }
 
 /// The verdict forced by the runs' statuses, if any: a real failure first, then a decline.
-fn screen(runs: &[&RunRecord]) -> Option<Verdict> {
+pub(super) fn screen(runs: &[&RunRecord]) -> Option<Verdict> {
     // The runner records a treatment's `Error::Unsupported` as skipped, like a capability
     // mismatch: both are declines, not failures.
     let declined = |r: &RunRecord| r.status == Status::Skipped;
@@ -178,7 +182,7 @@ fn l2(r: &RunRecord) -> f64 {
     r.l2.unwrap_or(f64::NAN)
 }
 
-fn stopped(verdict: Verdict) -> Judgement {
+pub(super) fn stopped(verdict: Verdict) -> Judgement {
     Judgement {
         figure: None,
         verdict,

@@ -16,7 +16,9 @@
 //! The checks per pair are: the patch test on each shape with each condition (one grid),
 //! convergence for both smooth solutions on the box and the triangle with each condition (one
 //! series over [`Battery::nodes`]), and robustness on the box with Taylor–Green and each
-//! condition ([`Battery::seeds`] perturbed layouts at [`Battery::robustness_nodes`]).
+//! condition ([`Battery::seeds`] perturbed layouts at [`Battery::robustness_nodes`]), and the
+//! sharp-geometry check on a wedge and a channel at the treatment's declared limits (see
+//! `sharp`).
 //!
 //! Each treatment runs on the lattice layout it declares as natural
 //! ([`bcbench_core::Capabilities::natural_layout`], which every treatment states, with its
@@ -32,7 +34,7 @@
 use std::fmt;
 use std::sync::Arc;
 
-use bcbench_core::{ConditionKind, Layout};
+use bcbench_core::{ConditionKind, Layout, Sharpness};
 
 use crate::{Case, MethodSpec, ParticleSpec, ProblemSpec, Resolution, ShapeSpec, SolutionSpec};
 
@@ -45,6 +47,10 @@ pub enum CheckKind {
     Convergence,
     /// Perturbed particles over several seeds: pass/fail on the spread of the L2 error.
     Robustness,
+    /// A wedge at the treatment's sharpest declared corner and a channel at its thinnest
+    /// declared gap, over several lattice offsets: pass/fail on every run solving, with an
+    /// L2 error below the solution's own size.
+    Sharp,
 }
 
 impl CheckKind {
@@ -54,6 +60,7 @@ impl CheckKind {
             Self::Patch => "patch",
             Self::Convergence => "convergence",
             Self::Robustness => "robustness",
+            Self::Sharp => "sharp",
         }
     }
 
@@ -63,6 +70,7 @@ impl CheckKind {
             Self::Patch => "L2",
             Self::Convergence => "order",
             Self::Robustness => "max/median",
+            Self::Sharp => "max L2",
         }
     }
 
@@ -132,6 +140,11 @@ pub struct Battery {
     pub seeds: u64,
     /// Support radius in units of `dr`. Default `2.1` (paper Section 3).
     pub re_factor: f64,
+    /// Spacings across the width `2π` of the sharp-geometry runs. Default `40`.
+    pub sharp_cells: usize,
+    /// Lattice offsets (units of `dr`) of the sharp-geometry runs. Default `[0, 0]`,
+    /// `[0.5, 0.5]`, `[0.25, 0.75]`: on the walls, between them, and neither.
+    pub sharp_offsets: Vec<[f64; 2]>,
     /// The bands the figures are judged against.
     pub bands: super::Bands,
 }
@@ -145,6 +158,8 @@ impl Default for Battery {
             noise: 0.1,
             seeds: 10,
             re_factor: 2.1,
+            sharp_cells: 40,
+            sharp_offsets: vec![[0.0, 0.0], [0.5, 0.5], [0.25, 0.75]],
             bands: super::Bands::default(),
         }
     }
@@ -207,7 +222,8 @@ fn bc_name(bc: ConditionKind) -> &'static str {
     }
 }
 
-const CONDITIONS: [ConditionKind; 2] = [ConditionKind::Neumann, ConditionKind::Dirichlet];
+pub(crate) const CONDITIONS: [ConditionKind; 2] =
+    [ConditionKind::Neumann, ConditionKind::Dirichlet];
 
 impl Battery {
     /// The experiment name written into the battery's run records.
@@ -215,7 +231,10 @@ impl Battery {
 
     /// The checks for one pair, in scorecard order: patch tests, convergence, robustness, on
     /// the lattice `layout` (the treatment's natural one, [`crate::Registry::natural_layout`]).
-    pub(crate) fn plan(&self, pair: &Pair, layout: Layout) -> Vec<PlannedCheck> {
+    ///
+    /// The sharp-geometry checks come last, at the limits `sharp` the treatment declares
+    /// (see `sharp`).
+    pub(crate) fn plan(&self, pair: &Pair, layout: Layout, sharp: Sharpness) -> Vec<PlannedCheck> {
         let method = Arc::new(MethodSpec::new(&pair.boundary, &pair.interior));
         let regular = ParticleSpec {
             re_factor: self.re_factor,
@@ -297,6 +316,7 @@ impl Battery {
                 cases,
             });
         }
+        out.extend(self.plan_sharp(&method, regular, sharp));
         out
     }
 }
@@ -314,16 +334,22 @@ mod tests {
     #[test]
     fn plan_has_every_check_with_its_cases() {
         let b = Battery::default();
-        let plan = b.plan(&Pair::new("vpm", "mps"), Layout::VertexCentred);
+        let plan = b.plan(
+            &Pair::new("vpm", "mps"),
+            Layout::VertexCentred,
+            Sharpness::ANY,
+        );
         let count = |k| plan.iter().filter(|c| c.kind == k).count();
         assert_eq!(count(CheckKind::Patch), 6);
         assert_eq!(count(CheckKind::Convergence), 8);
         assert_eq!(count(CheckKind::Robustness), 2);
+        assert_eq!(count(CheckKind::Sharp), 4);
         for c in &plan {
             let expected = match c.kind {
                 CheckKind::Patch => 1,
                 CheckKind::Convergence => b.nodes.len(),
                 CheckKind::Robustness => b.seeds as usize,
+                CheckKind::Sharp => b.sharp_offsets.len(),
             };
             assert_eq!(c.cases.len(), expected, "{c:?}");
             assert!(c.cases.iter().all(|k| k.method.boundary == "vpm"));

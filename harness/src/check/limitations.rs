@@ -5,8 +5,8 @@
 //!
 //! ```toml
 //! [[package.metadata.bcbench.known-limitations]]
-//! check = "robustness"        # "convergence" or "robustness": the pass/fail checks
-//! shape = "box"               # optional: "box", "triangle", "polygon"
+//! check = "robustness"        # "convergence", "robustness" or "sharp": the pass/fail checks
+//! shape = "box"               # optional: "box", "triangle", "polygon", "wedge", "channel"
 //! solution = "taylor-green"   # optional: "quadratic", "taylor-green", "exp-sin"
 //! bc = "neumann"              # optional: "neumann", "dirichlet"
 //! interior = ["ls", "lsmps"]  # optional, boundary plugins: the paired schemes it applies to

@@ -13,6 +13,7 @@
 //! | patch | quadratic on box, triangle, polygon; Neumann and Dirichlet | L2 error | grade: `exact` below 1e-8, else `inexact` |
 //! | convergence | Taylor–Green and `exp(x/3)·sin(y/2) + x²/7` on box and triangle; Neumann and Dirichlet | global L2 order | pass at or above 0.8 |
 //! | robustness | Taylor–Green on the box, 10 seeds of 0.1 dr noise; Neumann and Dirichlet | max / median L2 | pass below 5 |
+//! | sharp | `exp-sin` on a wedge at the declared smallest angle (else 10°) and a channel at the declared thinnest gap (else 2 dr), 3 lattice offsets; Neumann and Dirichlet | max L2 | pass below 1 |
 //!
 //! # note
 //! Pass/fail checks are what any correct treatment must satisfy whatever its order: it
@@ -37,6 +38,7 @@ mod battery;
 mod command;
 mod limitations;
 mod scorecard;
+mod sharp;
 
 /// Every registered boundary treatment with every registered interior scheme, in name order.
 pub fn all_pairs(registry: &Registry) -> Vec<Pair> {
@@ -77,7 +79,10 @@ pub fn run_checks(
         .iter()
         .map(|p| {
             let layout = registry.natural_layout(&p.boundary);
-            (p.clone(), battery.plan(p, layout))
+            (
+                p.clone(),
+                battery.plan(p, layout, registry.sharpness(&p.boundary)),
+            )
         })
         .collect();
     let cases: Vec<crate::Case> = planned
@@ -103,6 +108,7 @@ pub fn run_checks(
                 CheckKind::Patch => bands.judge_patch(&runs),
                 CheckKind::Convergence => bands.judge_convergence(&runs),
                 CheckKind::Robustness => bands.judge_robustness(&runs),
+                CheckKind::Sharp => bands.judge_sharp(&runs),
             };
             let bc = battery::condition_name(check.bc);
             let problem = (check.shape, check.solution, bc);
@@ -132,7 +138,11 @@ pub fn case_count(pairs: &[Pair], battery: &Battery) -> usize {
         .iter()
         .map(|p| {
             battery
-                .plan(p, bcbench_core::Layout::default())
+                .plan(
+                    p,
+                    bcbench_core::Layout::default(),
+                    bcbench_core::Sharpness::ANY,
+                )
                 .iter()
                 .map(|c| c.cases.len())
                 .sum::<usize>()
@@ -173,7 +183,7 @@ mod tests {
     #[test]
     fn case_count_follows_the_battery() {
         let b = Battery::default();
-        // 6 patch runs, 8 series of 3 grids, 2 × 10 seeds.
-        assert_eq!(case_count(&[Pair::new("a", "b")], &b), 6 + 24 + 20);
+        // 6 patch runs, 8 series of 3 grids, 2 × 10 seeds, 4 sharp checks of 3 offsets.
+        assert_eq!(case_count(&[Pair::new("a", "b")], &b), 6 + 24 + 20 + 12);
     }
 }

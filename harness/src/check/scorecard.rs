@@ -29,6 +29,7 @@ impl CheckResult {
             CheckKind::Patch => format!("exact < {:.0e}", bands.exact),
             CheckKind::Convergence => format!(">= {}", bands.min_order),
             CheckKind::Robustness => format!("< {}", bands.max_spread),
+            CheckKind::Sharp => format!("< {}", bands.max_sharp_error),
         }
     }
 
@@ -36,7 +37,7 @@ impl CheckResult {
     pub fn figure(&self) -> String {
         match (self.kind, self.judgement.figure) {
             (_, None) => "-".into(),
-            (CheckKind::Patch, Some(v)) => format!("{v:.2e}"),
+            (CheckKind::Patch | CheckKind::Sharp, Some(v)) => format!("{v:.2e}"),
             (_, Some(v)) => format!("{v:.2}"),
         }
     }

@@ -3,6 +3,8 @@
 use bcbench_core::ConditionKind;
 
 use crate::document::{Node, list, number};
+use bcbench_core::{RandomShape, random};
+
 use crate::{ManifestError, ProblemSpec, ShapeSpec, SolutionSpec};
 
 pub(super) fn problem(node: &Node<'_, '_>) -> Result<ProblemSpec, ManifestError> {
@@ -80,8 +82,24 @@ fn shape(node: &Node<'_, '_>) -> Result<ShapeSpec, ManifestError> {
     let kinds = list(&ShapeSpec::KINDS);
     let kind_node = node
         .as_table(&[
-            "kind", "x0", "y0", "x1", "y1", "a", "b", "c", "vertices", "centre", "radius",
-            "theta0", "theta1",
+            "kind",
+            "x0",
+            "y0",
+            "x1",
+            "y1",
+            "a",
+            "b",
+            "c",
+            "vertices",
+            "centre",
+            "radius",
+            "theta0",
+            "theta1",
+            "seed",
+            "vertices",
+            "min_angle",
+            "min_gap",
+            "arcs",
         ])
         .map_err(|e| e.map_message(|m| format!("{m} (which apply depends on `kind`)")))?
         .require("kind", &format!("one of {kinds}"))?;
@@ -92,6 +110,7 @@ fn shape(node: &Node<'_, '_>) -> Result<ShapeSpec, ManifestError> {
         "polygon" => &["kind", "vertices"],
         "disc" => &["kind", "centre", "radius"],
         "sector" => &["kind", "centre", "radius", "theta0", "theta1"],
+        "random" => &["kind", "seed", "vertices", "min_angle", "min_gap", "arcs"],
         other => {
             return Err(kind_node.error(format!("unknown shape `{other}`; valid kinds: {kinds}")));
         }
@@ -136,12 +155,57 @@ fn shape(node: &Node<'_, '_>) -> Result<ShapeSpec, ManifestError> {
             centre: pt("centre")?,
             radius: num("radius")?,
         },
+        "random" => ShapeSpec::Random(random_shape(&t)?),
         _ => ShapeSpec::Sector {
             centre: pt("centre")?,
             radius: num("radius")?,
             theta0: num("theta0")?,
             theta1: num("theta1")?,
         },
+    })
+}
+
+/// The keys of a `kind = "random"` shape, each checked against its range here, where the
+/// error can name the key ([`bcbench_core::RandomShape`] checks them again).
+fn random_shape(t: &crate::document::TableNode<'_, '_>) -> Result<RandomShape, ManifestError> {
+    let most = random::MAX_VERTICES as i64;
+    let vertices = t
+        .require("vertices", &format!("the number of vertices, 3 to {most}"))?
+        .as_integer(3, most)? as usize;
+    let arcs = match t.get("arcs") {
+        Some(a) => a.as_integer(0, vertices as i64)? as usize,
+        None => 0,
+    };
+    let ranged = |key: &str, lo: f64, hi: f64, what: &str| -> Result<f64, ManifestError> {
+        let node = t.require(key, what)?;
+        let v = node.as_number()?;
+        if !(lo..=hi).contains(&v) {
+            return Err(node.error(format!(
+                "{key} must lie in [{lo}, {}] ({what}), got {}",
+                number(hi),
+                number(v)
+            )));
+        }
+        Ok(v)
+    };
+    Ok(RandomShape {
+        seed: t
+            .require("seed", "the seed of the draw, an integer >= 0")?
+            .as_integer(0, i64::MAX)? as u64,
+        vertices,
+        min_angle: ranged(
+            "min_angle",
+            1.0,
+            150.0,
+            "the smallest corner angle, degrees",
+        )?,
+        min_gap: ranged(
+            "min_gap",
+            0.0,
+            std::f64::consts::FRAC_PI_2,
+            "a lower bound on the thinnest gap, units of the square [0, 2π]²",
+        )?,
+        arcs,
     })
 }
 
@@ -243,6 +307,8 @@ fn far_from_origin(shape: &ShapeSpec) -> Option<String> {
         ShapeSpec::Disc { centre, radius } | ShapeSpec::Sector { centre, radius, .. } => {
             (vec![*centre], 2.0 * radius.abs())
         }
+        // Drawn inside the square [0, 2π]².
+        ShapeSpec::Random(_) => return None,
     };
     let far = points
         .iter()

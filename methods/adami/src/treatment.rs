@@ -2,7 +2,7 @@
 
 use bcbench_core::{
     Affine, BoundaryTreatment, Capabilities, CellList, Discretisation, Error, Ghost, Layout,
-    Plugin, Setup, Vec2,
+    Plugin, Setup, Sharpness, Vec2,
 };
 
 use crate::AdamiParams;
@@ -50,7 +50,9 @@ impl BoundaryTreatment for Adami {
         // Concave corners are untested: the mirror rules and the dummy averages near a notch
         // have not been measured, so they are not declared. The placement is the one of the
         // paper's hydrostatic tank as PySPH ships it (see the README, "Placement").
-        Capabilities::convex(Layout::CellCentred, ADAMI_PLACEMENT)
+        // Dummy particles are laid and valued the same way at any corner and in any gap
+        // (README, "Sharp corners and thin gaps").
+        Capabilities::convex(Layout::CellCentred, ADAMI_PLACEMENT, Sharpness::ANY)
     }
 
     fn discretise(&self, setup: &Setup<'_>) -> Result<Discretisation, Error> {

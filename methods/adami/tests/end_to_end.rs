@@ -42,7 +42,10 @@ fn params_have_defaults_and_ranges() {
     );
     let caps = study().treatment.capabilities();
     let source = caps.layout_source;
-    assert_eq!(caps, Capabilities::convex(Layout::CellCentred, source));
+    assert_eq!(
+        caps,
+        Capabilities::convex(Layout::CellCentred, source, bcbench_core::Sharpness::ANY)
+    );
     assert!(source.contains("PySPH"), "{source}");
 }
 

@@ -22,7 +22,9 @@
 pub use assembly::{Assembled, assemble, merge_terms};
 pub use error::{Error, EvaluationError, GeometryError, SolutionError, StencilError};
 pub use evaluation::{Evaluation, evaluate, evaluate_checked};
-pub use geometry::{Arc, BoundaryPoint, Domain, Nearest, Piece, Segment, Vertex, shapes};
+pub use geometry::{
+    Arc, BoundaryPoint, Domain, Nearest, Piece, RandomShape, Segment, Vertex, random, shapes,
+};
 pub use gradient::{GRADIENT_SUPPORT, ls_gradients, wall_gradient_error};
 pub use krylov::{IterativeParams, KrylovMethod, Preconditioner, Solver};
 pub use linsolve::{LinearSystem, SolveReport, SolveTimings};
@@ -33,6 +35,7 @@ pub use plugin::{BoundaryPlugin, Capabilities, InteriorPlugin, Plugin, PluginInf
 pub use problem::{BoundaryCondition, ConditionKind, Problem};
 pub use rng::SplitMix64;
 pub use scheme::{InteriorScheme, SchemeContext, Stencil};
+pub use sharp_limits::{SharpLimit, Sharpness};
 pub use solution::{
     ExactSolution, Expression, MAX_DERIVATIVE_LEN, MAX_EXPRESSION_DEPTH, MAX_EXPRESSION_LEN,
     TaylorGreen,
@@ -63,6 +66,7 @@ mod plugin;
 mod problem;
 mod rng;
 mod scheme;
+mod sharp_limits;
 mod solution;
 mod sparse_lu;
 pub mod taylor;

@@ -2,7 +2,9 @@
 
 use std::ops::{Bound, RangeBounds};
 
-use crate::{BoundaryTreatment, ConditionKind, Error, InteriorScheme, Layout, Piece, Problem};
+use crate::{
+    BoundaryTreatment, ConditionKind, Error, InteriorScheme, Layout, Piece, Problem, Sharpness,
+};
 
 /// What the registry prints about a plugin.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -20,8 +22,9 @@ pub struct PluginInfo {
 /// treatment does not declare.
 ///
 /// There is no default: [`Capabilities::all`] and [`Capabilities::convex`] take the natural
-/// layout and its source, so a treatment that does not state where its method puts the
-/// fluid does not compile:
+/// layout and its source, and the sharpest geometry the treatment supports ([`Sharpness`]:
+/// [`Sharpness::ANY`] or measured limits with their reasons), so a treatment that does not
+/// state where its method puts the fluid, or how sharp a domain it runs on, does not compile:
 ///
 /// ```compile_fail
 /// // No natural layout: the struct literal misses `natural_layout` and `layout_source`.
@@ -31,6 +34,7 @@ pub struct PluginInfo {
 ///     curved: true,
 ///     concave_corners: true,
 ///     irregular_particles: true,
+///     sharp: bcbench_core::Sharpness::ANY,
 /// };
 /// ```
 ///
@@ -44,7 +48,7 @@ pub struct PluginInfo {
 ///     }
 /// }
 /// ```
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Capabilities {
     /// Neumann pieces.
     pub neumann: bool,
@@ -64,11 +68,18 @@ pub struct Capabilities {
     /// equation, and the example of the code that ships it), in one short line: what
     /// `bcbench methods` prints beside the layout.
     pub layout_source: &'static str,
+    /// The sharpest corners and thinnest gaps the treatment runs on.
+    pub sharp: Sharpness,
 }
 
 impl Capabilities {
-    /// Every capability, on the natural layout `natural_layout` that `layout_source` cites.
-    pub const fn all(natural_layout: Layout, layout_source: &'static str) -> Self {
+    /// Every capability, on the natural layout `natural_layout` that `layout_source` cites,
+    /// within the limits `sharp`.
+    pub const fn all(
+        natural_layout: Layout,
+        layout_source: &'static str,
+        sharp: Sharpness,
+    ) -> Self {
         Self {
             neumann: true,
             dirichlet: true,
@@ -77,23 +88,36 @@ impl Capabilities {
             irregular_particles: true,
             natural_layout,
             layout_source,
+            sharp,
         }
     }
 
     /// Every capability but concave corners: what a treatment declares whose mirror rules
     /// near a notch have not been measured.
-    pub const fn convex(natural_layout: Layout, layout_source: &'static str) -> Self {
+    pub const fn convex(
+        natural_layout: Layout,
+        layout_source: &'static str,
+        sharp: Sharpness,
+    ) -> Self {
         Self {
             concave_corners: false,
-            ..Self::all(natural_layout, layout_source)
+            ..Self::all(natural_layout, layout_source, sharp)
         }
     }
 
-    /// What `problem`, laid with particles perturbed by `noise · dr`, needs that these
-    /// capabilities do not declare, as phrases for a message (`"curved pieces"`, …); empty
-    /// when the case is supported.
-    pub fn missing_for(&self, problem: &Problem, noise: f64) -> Vec<&'static str> {
-        let mut missing = Vec::new();
+    /// What `problem`, laid with particles of spacing `dr` perturbed by `noise · dr`, needs
+    /// that these capabilities do not declare, as phrases for a message (`"curved pieces"`,
+    /// `"corners of 15° (the sharpest supported is 20°: …)"`, …); empty when the case is
+    /// supported.
+    pub fn missing_for(&self, problem: &Problem, noise: f64, dr: f64) -> Vec<String> {
+        let mut missing = self.missing_kinds(problem, noise);
+        missing.extend(self.sharp.missing_for(&problem.domain, dr));
+        missing
+    }
+
+    /// The kinds of pieces, corners and particles of [`Capabilities::missing_for`].
+    fn missing_kinds(&self, problem: &Problem, noise: f64) -> Vec<String> {
+        let mut missing: Vec<&'static str> = Vec::new();
         if !self.neumann && problem.conditions().contains(&ConditionKind::Neumann) {
             missing.push("Neumann pieces");
         }
@@ -121,7 +145,7 @@ impl Capabilities {
         if !self.irregular_particles && noise > 0.0 {
             missing.push("irregular (perturbed) particles");
         }
-        missing
+        missing.into_iter().map(String::from).collect()
     }
 }
 
@@ -178,7 +202,11 @@ pub fn check_param(
 /// });
 /// # impl BoundaryTreatment for Wall {
 /// #     fn capabilities(&self) -> bcbench_core::Capabilities {
-/// #         bcbench_core::Capabilities::all(bcbench_core::Layout::VertexCentred, "none")
+/// #         bcbench_core::Capabilities::all(
+/// #             bcbench_core::Layout::VertexCentred,
+/// #             "none",
+/// #             bcbench_core::Sharpness::ANY,
+/// #         )
 /// #     }
 /// #     fn discretise(&self, _: &Setup<'_>) -> Result<Discretisation, Error> {
 /// #         Ok(Discretisation::default())
@@ -225,7 +253,7 @@ macro_rules! validated_plugin {
 /// Discretisation, Error>` (the treatment is passed in, as `self` cannot be).
 ///
 /// ```
-/// # use bcbench_core::{Capabilities, Discretisation, Error, Layout};
+/// # use bcbench_core::{Capabilities, Discretisation, Error, Layout, Sharpness};
 /// #[derive(Debug, Default, serde::Serialize, serde::Deserialize)]
 /// pub struct WallParams {
 ///     pub depth: f64,
@@ -242,7 +270,11 @@ macro_rules! validated_plugin {
 ///     name: "wall",
 ///     summary: "a wall",
 ///     reference: "none",
-///     capabilities: Capabilities::convex(Layout::CellCentred, "a wall half a spacing out"),
+///     capabilities: Capabilities::convex(
+///         Layout::CellCentred,
+///         "a wall half a spacing out",
+///         Sharpness::ANY,
+///     ),
 ///     discretise: |_wall: &Self, _setup| Ok(Discretisation::default()),
 /// });
 /// use bcbench_core::{BoundaryTreatment, Plugin};

@@ -364,16 +364,16 @@ impl Case {
         boundary: &B,
         interior: &dyn InteriorScheme,
     ) -> Result<Outcome, Error> {
+        let ctx = self.ctx();
         let missing = boundary
             .capabilities()
-            .missing_for(&self.problem, self.noise);
+            .missing_for(&self.problem, self.noise, ctx.dr);
         if !missing.is_empty() {
             return Err(Error::Unsupported {
                 treatment: B::INFO.name.into(),
                 message: format!("does not declare {}", missing.join(", ")),
             });
         }
-        let ctx = self.ctx();
         let case = pipeline::run(&self.problem, self.lattice(), ctx.re, boundary, interior)?;
         let ev = &case.evaluation;
         Ok(Outcome {

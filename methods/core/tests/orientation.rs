@@ -87,7 +87,11 @@ struct WallNodes;
 
 impl BoundaryTreatment for WallNodes {
     fn capabilities(&self) -> bcbench_core::Capabilities {
-        bcbench_core::Capabilities::all(bcbench_core::Layout::VertexCentred, "test stub")
+        bcbench_core::Capabilities::all(
+            bcbench_core::Layout::VertexCentred,
+            "test stub",
+            bcbench_core::Sharpness::ANY,
+        )
     }
     fn discretise(&self, setup: &Setup<'_>) -> Result<Discretisation, Error> {
         let problem = setup.problem;

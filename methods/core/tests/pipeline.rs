@@ -53,7 +53,11 @@ struct Walls {
 
 impl BoundaryTreatment for Walls {
     fn capabilities(&self) -> bcbench_core::Capabilities {
-        bcbench_core::Capabilities::all(bcbench_core::Layout::VertexCentred, "test stub")
+        bcbench_core::Capabilities::all(
+            bcbench_core::Layout::VertexCentred,
+            "test stub",
+            bcbench_core::Sharpness::ANY,
+        )
     }
     fn discretise(&self, setup: &Setup<'_>) -> Result<Discretisation, Error> {
         let mut d = Discretisation::default();
@@ -139,7 +143,11 @@ struct MirrorGhosts;
 
 impl BoundaryTreatment for MirrorGhosts {
     fn capabilities(&self) -> bcbench_core::Capabilities {
-        bcbench_core::Capabilities::all(bcbench_core::Layout::VertexCentred, "test stub")
+        bcbench_core::Capabilities::all(
+            bcbench_core::Layout::VertexCentred,
+            "test stub",
+            bcbench_core::Sharpness::ANY,
+        )
     }
     fn discretise(&self, setup: &Setup<'_>) -> Result<Discretisation, Error> {
         let mut d = Discretisation::default();
@@ -247,7 +255,11 @@ struct NoWalls;
 
 impl BoundaryTreatment for NoWalls {
     fn capabilities(&self) -> bcbench_core::Capabilities {
-        bcbench_core::Capabilities::all(bcbench_core::Layout::VertexCentred, "test stub")
+        bcbench_core::Capabilities::all(
+            bcbench_core::Layout::VertexCentred,
+            "test stub",
+            bcbench_core::Sharpness::ANY,
+        )
     }
     fn discretise(&self, _: &Setup<'_>) -> Result<Discretisation, Error> {
         Ok(Discretisation::default())

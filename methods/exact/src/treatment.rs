@@ -2,7 +2,7 @@
 
 use bcbench_core::{
     Affine, BoundaryTreatment, Capabilities, Discretisation, Error, Ghost, Layout, Setup,
-    SolutionError, check_param,
+    Sharpness, SolutionError, check_param,
 };
 
 /// Parameters, as written in a manifest (every field optional).
@@ -47,6 +47,8 @@ impl BoundaryTreatment for Exact {
         Capabilities::all(
             Layout::VertexCentred,
             "no wall model; the paper's lattice (Sun et al. 2023, Fig. 4), where its floor is compared",
+            // No wall model: nothing to break at a corner or in a gap.
+            Sharpness::ANY,
         )
     }
 

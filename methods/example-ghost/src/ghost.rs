@@ -20,7 +20,7 @@ use std::ops::Bound::{Excluded, Included};
 
 use bcbench_core::{
     Affine, BoundaryProbe, BoundaryTreatment, Capabilities, Discretisation, Error, Ghost, Layout,
-    NodeRef, Plugin, Setup, check_param,
+    NodeRef, Plugin, Setup, Sharpness, check_param,
 };
 
 /// Parameters, as written in a manifest (every field optional).
@@ -75,6 +75,8 @@ impl BoundaryTreatment for ZeroGradientGhost {
             ..Capabilities::all(
                 Layout::VertexCentred,
                 "walkthrough example on the paper's lattice (Sun et al. 2023, Fig. 4)",
+                // Its one layer of ghosts is laid the same way at any corner and in any gap.
+                Sharpness::ANY,
             )
         }
     }

@@ -1,8 +1,16 @@
 //! The registered boundary treatment `"lrbp"`.
 
-use bcbench_core::{Capabilities, Layout};
+use bcbench_core::{Capabilities, Layout, Sharpness};
 
 use crate::LrbpParams;
+
+/// The sharpest corner LRBP runs on (README, "Sharp corners and thin gaps"): below 20° the
+/// tip has no background D node near it.
+const SHARPNESS: Sharpness = Sharpness::min_angle(
+    20.0,
+    "no background D node near the tip: failed on right triangles of 15° and 10° at every \
+     resolution, and on the 10° wedge of experiments/corners.toml",
+);
 
 /// Local regular-distributed background particles. See the crate documentation.
 #[derive(Debug, Clone, Default)]
@@ -28,6 +36,7 @@ bcbench_core::boundary_plugin!(Lrbp(LrbpParams) {
     capabilities: Capabilities::all(
         Layout::VertexCentred,
         "Sun et al. 2023, Figs. 4, 6, 9: background nodes on the walls, fluid from dr inside",
+        SHARPNESS,
     ),
     discretise: |lrbp: &Self, setup| crate::closure::discretise(&lrbp.params, setup),
 });

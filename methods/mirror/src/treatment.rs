@@ -1,11 +1,22 @@
 //! The registered treatment `"mirror"`.
 
-use bcbench_core::{BoundaryTreatment, Capabilities, Discretisation, Error, Plugin, Setup};
+use bcbench_core::{
+    BoundaryTreatment, Capabilities, Discretisation, Error, Plugin, Setup, Sharpness,
+};
 
 use crate::MirrorParams;
 use crate::consistency;
 use crate::images::mirror_images;
 use crate::probes::wall_probes;
+
+/// The thinnest gap mirror runs on (README, "Sharp corners and thin gaps"). No corner limit:
+/// the failures at acute corners are the LS-type interiors' (a known limitation in the
+/// battery), MPS runs or declines at every angle.
+const SHARPNESS: Sharpness = Sharpness::min_gap(
+    4.0,
+    "in a channel 2 spacings high the LS and LSMPS stencils near the walls are degenerate \
+     (conformance battery); 4 spacings solve (thin study)",
+);
 
 /// The mirror-particle method. See the crate documentation.
 ///
@@ -40,6 +51,7 @@ impl BoundaryTreatment for Mirror {
         Capabilities::convex(
             bcbench_core::Layout::CellCentred,
             "Xie, Koshizuka & Oka 2004: images mirrored across the wall, which lies half a spacing outside the first row",
+            SHARPNESS,
         )
     }
 

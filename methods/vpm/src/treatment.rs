@@ -2,7 +2,7 @@
 
 use bcbench_core::{
     Affine, BoundaryProbe, BoundaryTreatment, Capabilities, CellList, Closure, ConditionKind,
-    Discretisation, Error, ExtraNode, Ghost, Layout, NodeRef, Row, Setup, Vec2,
+    Discretisation, Error, ExtraNode, Ghost, Layout, NodeRef, Row, Setup, Sharpness, Vec2,
 };
 
 use crate::{DummyRule, VpmParams};
@@ -32,6 +32,9 @@ impl BoundaryTreatment for Vpm {
         Capabilities::all(
             Layout::VertexCentred,
             "Koshizuka & Oka 1996: wall particles on the wall, dummy particles behind, on the fluid lattice",
+            // Wall and dummy particles are laid the same way at any corner and in any gap
+            // (README, "Sharp corners and thin gaps").
+            Sharpness::ANY,
         )
     }
 

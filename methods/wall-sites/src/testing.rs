@@ -272,8 +272,11 @@ pub fn variant<B: BoundaryPlugin>(_study: &WallStudy<B>, params: B::Params) -> B
 #[track_caller]
 pub fn assert_convex_capabilities<B: BoundaryPlugin>(treatment: &B) {
     let caps = treatment.capabilities();
-    let expected =
-        bcbench_core::Capabilities::convex(bcbench_core::Layout::CellCentred, caps.layout_source);
+    let expected = bcbench_core::Capabilities::convex(
+        bcbench_core::Layout::CellCentred,
+        caps.layout_source,
+        caps.sharp,
+    );
     assert_eq!(caps, expected);
     assert!(!caps.layout_source.is_empty());
 }

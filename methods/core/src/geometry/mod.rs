@@ -5,7 +5,8 @@
 //! parametrised by `t ∈ [0, 1]`, proportional to arc length; the arc-length coordinate `s` of
 //! the whole boundary starts at 0 at the start of piece 0.
 //!
-//! Entry points: [`Domain::new`] and the constructors in [`shapes`].
+//! Entry points: [`Domain::new`], the constructors in [`shapes`] and the seeded generator
+//! [`RandomShape`].
 //!
 //! # note
 //! Queries are exact for segments and arcs (no polyline approximation). The cost of every
@@ -15,11 +16,14 @@
 mod crossing;
 mod domain;
 mod piece;
+pub mod random;
 pub mod shapes;
+mod sharpness;
 mod validate;
 
 pub use domain::{BoundaryPoint, Domain, Nearest, Vertex};
 pub use piece::{Arc, Piece, Segment};
+pub use random::RandomShape;
 
 #[cfg(test)]
 mod properties;

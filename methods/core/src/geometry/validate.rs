@@ -113,7 +113,7 @@ pub(crate) fn check_chain(pieces: &[Piece]) -> Result<f64, GeometryError> {
 /// ascending order: a sweep along x over the boxes sorted by their left edge, O(n log n + k)
 /// for k pairs (a few per piece for a simple boundary, where the quadratic loop over all
 /// pairs took 11 s for 10⁴ vertices).
-fn candidate_pairs(pieces: &[Piece], tol: f64) -> Vec<(usize, usize)> {
+pub(crate) fn candidate_pairs(pieces: &[Piece], tol: f64) -> Vec<(usize, usize)> {
     let boxes: Vec<(Vec2, Vec2)> = pieces
         .iter()
         .map(|p| {
@@ -180,11 +180,27 @@ fn check_contacts(pieces: &[Piece], perimeter: f64) -> Result<(), GeometryError>
 }
 
 /// Points where `p` and `q` come within `tol` of each other.
+fn contact_points(p: &Piece, q: &Piece, tol: f64) -> Vec<Vec2> {
+    let mut candidates = near_point_candidates(p, q);
+    candidates.retain(|&x| p.closest(x).2 <= tol && q.closest(x).2 <= tol);
+    candidates
+}
+
+/// The distance between the pieces `p` and `q`: the smallest, over [`near_point_candidates`],
+/// of the candidate's distance to the piece it does not lie on.
+pub(crate) fn piece_distance(p: &Piece, q: &Piece) -> f64 {
+    near_point_candidates(p, q)
+        .into_iter()
+        .map(|x| p.closest(x).2.max(q.closest(x).2))
+        .fold(f64::INFINITY, f64::min)
+}
+
+/// Points, each on `p` or on `q`, among which lie the nearest points of the two pieces.
 ///
 /// Sufficient to detect every contact: the distance between two pieces has its local minima
 /// at end points, at crossings, or at pairs joined by a common normal (for a segment and an
 /// arc the foot of the centre on the segment; for two arcs the line of centres).
-fn contact_points(p: &Piece, q: &Piece, tol: f64) -> Vec<Vec2> {
+fn near_point_candidates(p: &Piece, q: &Piece) -> Vec<Vec2> {
     let mut candidates = Vec::new();
     for (a, b) in [(p, q), (q, p)] {
         candidates.push(a.start());
@@ -228,7 +244,6 @@ fn contact_points(p: &Piece, q: &Piece, tol: f64) -> Vec<Vec2> {
             }
         }
     }
-    candidates.retain(|&x| p.closest(x).2 <= tol && q.closest(x).2 <= tol);
     candidates
 }
 
