@@ -25,7 +25,7 @@ use bcbench_harness::{
 use bcbench_report::{
     Doc, FigureFile, FigureLink, Report, ReportError, TableFiles, write_markdown, write_site,
 };
-use bcbench_studies::{BEYOND_EXPERIMENTS, beyond, reviewer, treatments};
+use bcbench_studies::{BEYOND_EXPERIMENTS, STOP_EXPERIMENTS, beyond, reviewer, stops, treatments};
 use bcbench_sun2023::{PAPER_EXPERIMENTS, Reference, Studies, draw_figures, report_tables};
 
 use bcbench_studies::Reviewer;
@@ -166,6 +166,13 @@ pub fn build_report(
     if !beyond_part.is_empty() {
         parts.push(beyond_part);
     }
+    let mut stops_doc = Doc::new("stops", "Where each treatment stops");
+    let stops = stops::build(&mut stops_doc, results, paper)?;
+    table_files.extend(stops.tables);
+    let stops_part = stops_doc.finish();
+    if !stops_part.is_empty() {
+        parts.push(stops_part);
+    }
     let report = Report {
         index: "REPRODUCTION".into(),
         pages_dir: "reproduction".into(),
@@ -208,6 +215,7 @@ pub fn reproduce(
             STUDIES
                 .iter()
                 .chain(REVIEWER_EXPERIMENTS.iter())
+                .chain(STOP_EXPERIMENTS.iter())
                 .copied()
                 .filter(|name| path(name).is_file()),
         )
@@ -238,7 +246,9 @@ pub fn reproduce(
             run_experiment(manifest, registry, &dir, store.as_ref(), Some(&tick))
         })??;
         bar.finish_and_clear();
-        if REVIEWER_EXPERIMENTS.contains(&name.as_str()) {
+        if REVIEWER_EXPERIMENTS.contains(&name.as_str())
+            || STOP_EXPERIMENTS.contains(&name.as_str())
+        {
             beyond_s += t.elapsed().as_secs_f64();
         }
         for w in &stats.warnings {
@@ -302,6 +312,7 @@ pub fn report(
                 .iter()
                 .chain(&STUDIES)
                 .chain(&REVIEWER_EXPERIMENTS)
+                .chain(&STOP_EXPERIMENTS)
                 .copied()
                 .collect();
             bcbench_harness::check_results(
