@@ -52,3 +52,8 @@ scaling *args="":
 splu:
     cargo build --release
     python3 paper/perf/direct_vs_splu.py target/release/bcbench 201
+
+# The tuning protocol (not part of `reproduce`): every boundary treatment's free parameters
+# searched on experiments/tuning/training.toml; writes reference/tuning/ (see tune/README.md).
+tune *args="":
+    cargo run --release -- tune {{args}}

@@ -125,6 +125,20 @@ pub enum Command {
     /// List the registered plugins: kind, name, summary (and, for a boundary treatment, the
     /// lattice layout it declares natural).
     Methods,
+    /// Tune every boundary treatment's free parameters by the one protocol (tune/README.md)
+    /// on the training manifest, and write the chosen values, the evaluation logs and their
+    /// hashes (not part of `reproduce`, which only checks the defaults against them).
+    Tune {
+        /// The training manifest.
+        #[arg(long, value_name = "FILE", default_value = bcbench_tune::TRAINING_MANIFEST)]
+        training: PathBuf,
+        /// Where the tuned values and logs go.
+        #[arg(long, value_name = "DIR", default_value = bcbench_tune::TUNING_DIR)]
+        out: PathBuf,
+        /// Worker threads [default: one per core]; results do not depend on it.
+        #[arg(long, value_name = "N", value_parser = clap::value_parser!(u16).range(1..))]
+        threads: Option<u16>,
+    },
     /// Manage the result cache.
     Cache {
         /// What to do with it.
@@ -238,6 +252,35 @@ pub fn execute(cli: &Cli, out: &mut dyn Write) -> Result<(), Error> {
                 stats.unreadable,
                 stats.bytes,
                 stats.kept
+            )?;
+            Ok(())
+        }
+        Command::Tune {
+            training,
+            out: dir,
+            threads,
+        } => {
+            let progress = |line: &str| eprintln!("{line}");
+            let file = with_threads(*threads, || {
+                bcbench_tune::tune(&registry, training, dir, &progress)
+            })?
+            .map_err(|e| Error::Tuning(Box::new(e)))?;
+            for t in &file.treatments {
+                writeln!(
+                    out,
+                    "{}: J = {:.4} (previous defaults {:.4}), {} evaluations",
+                    t.name, t.objective.value, t.previous_objective.value, t.evaluations
+                )?;
+                for p in &t.params {
+                    writeln!(out, "  {} = {} (previous {})", p.name, p.value, p.previous)?;
+                }
+            }
+            writeln!(
+                out,
+                "wrote {}/{} and its logs in {:.1} s",
+                dir.display(),
+                bcbench_tune::TUNED_FILE,
+                file.wall_time_s
             )?;
             Ok(())
         }

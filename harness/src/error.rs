@@ -78,6 +78,10 @@ pub enum Error {
     /// A run cannot be tagged (a bad or existing tag name, or its outputs).
     #[error("tag: {0}")]
     Tag(#[from] TagError),
+    /// The tuning protocol failed, or the code defaults or stored hashes disagree with the
+    /// stored tuning (`bcbench tune`, and `reproduce`'s check before it runs a case).
+    #[error("tuning: {0}")]
+    Tuning(Box<dyn std::error::Error + Send + Sync>),
     /// `bcbench check`: some supported conformance checks failed (the scorecard says which).
     #[error("{failed} of {checks} conformance checks failed")]
     ChecksFailed {

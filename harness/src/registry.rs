@@ -132,6 +132,7 @@ struct Entry<T: ?Sized> {
     build: Constructor<T>,
     valid_keys: Vec<String>,
     limitations: &'static [KnownLimitation],
+    tuning: Option<&'static bcbench_core::Tuning>,
 }
 
 /// Registered plugins, by kind and name (iteration in name order), and the code version that
@@ -224,6 +225,7 @@ fn insert<P: Plugin, T: ?Sized>(
         build,
         valid_keys: keys_of::<P::Params>(),
         limitations,
+        tuning: P::TUNING,
     };
     map.insert(name, entry);
     Ok(())
@@ -316,6 +318,16 @@ impl Registry {
             .values()
             .map(|e| (PluginKind::Interior, e.info));
         b.chain(i).collect()
+    }
+
+    /// The tuning declaration of the boundary treatment `name` ([`bcbench_core::Plugin::TUNING`])
+    /// and the keys its `Params` accept; `None` when it is not registered or declares none.
+    pub fn boundary_tuning(
+        &self,
+        name: &str,
+    ) -> Option<(&'static bcbench_core::Tuning, &[String])> {
+        let e = self.boundary.get(name)?;
+        e.tuning.map(|t| (t, e.valid_keys.as_slice()))
     }
 
     /// The known limitations a plugin declares (empty when it declares none or is not

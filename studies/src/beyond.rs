@@ -169,7 +169,10 @@ pub fn build(out_doc: &mut Doc, results: &Path, paper: &Path) -> Result<Beyond, 
              same offsets at every spacing) on the conformance battery's pentagon and on an \
              L-shape, with Neumann and with mixed data. Per treatment, shape and spacing: the \
              median relative L2 error over the offsets and the ratio of the largest to the \
-             median; per treatment and shape, the order of the median.\n\n",
+             median; per treatment and shape, the order of the median.\n\n\
+             Held out: the offsets are 4 from each of the offset seeds 2 to 6 \
+             (`experiments/placement.toml`), none of which tuning saw; seed 1, on which \
+             LRBP's added rules were first designed, is not among them.\n\n",
         );
         text.table(&t);
         text.push_str(&placement_findings(&stats));

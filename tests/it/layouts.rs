@@ -59,6 +59,33 @@ fn random_offsets_are_seeded_and_in_the_unit_square() {
 }
 
 #[test]
+fn random_offsets_from_several_seeds_are_each_seed_s_in_turn() {
+    let vpm = methods(&[("vpm", "mps")]);
+    let offsets = |o: &str| manifest(&box_manifest("[11]", o, &vpm), &registry()).offsets;
+    let both = offsets("offset = { random = 3, seeds = [2, 5] }");
+    let (two, five) = (
+        offsets("offset = { random = 3, seed = 2 }"),
+        offsets("offset = { random = 3, seed = 5 }"),
+    );
+    assert_eq!(both, [two, five].concat());
+    for (extra, want) in [
+        ("offset = { random = 3, seed = 2, seeds = [3] }", "not both"),
+        (
+            "offset = { random = 3, seeds = [] }",
+            "give 1 to 3333 seeds",
+        ),
+        ("offset = { random = 3, seeds = [4, 4] }", "listed twice"),
+        (
+            "offset = { random = 5000, seeds = [1, 2, 3] }",
+            "10000 offsets",
+        ),
+    ] {
+        let err = error(&box_manifest("[11]", extra, &vpm));
+        assert!(err.contains(want), "{extra}: {err}");
+    }
+}
+
+#[test]
 fn a_manifest_without_the_new_keys_keeps_its_case_ids() {
     // The ids of the default layout must not change: they key the result cache.
     let plain = box_manifest("[11]", "", &methods(&[("vpm", "mps")]));

@@ -16,3 +16,4 @@ mod manifest_errors;
 mod pair_orders;
 mod set_faults;
 mod shard;
+mod tuning;

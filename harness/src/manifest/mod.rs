@@ -23,6 +23,7 @@
 //! layout = "vertex-centred"          # or "cell-centred", or both: ["vertex-centred", "cell-centred"]
 //! offset = [0, 0]                    # lattice shift in units of dr, a list of them,
 //!                                    # or { random = 20, seed = 1 } (seeded, in [0, 1)²)
+//!                                    # or { random = 4, seeds = [2, 3, 4, 5, 6] } (4 per seed)
 //!
 //! [[method]]
 //! boundary = "vpm"

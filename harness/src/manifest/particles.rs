@@ -178,26 +178,52 @@ fn layouts(node: &Node<'_, '_>) -> Result<Vec<Layout>, ManifestError> {
     Ok(out)
 }
 
-/// `[fx, fy]`, a list of such pairs, or `{ random = N, seed = S }`: `N` offsets drawn
+/// `[fx, fy]`, a list of such pairs, `{ random = N, seed = S }`: `N` offsets drawn
 /// uniformly from `[0, 1)²` by [`SplitMix64`] seeded with `S` (`fx` then `fy`, offset by
-/// offset), the same on every machine.
+/// offset), the same on every machine, or `{ random = N, seeds = [S1, S2, …] }`: `N` such
+/// offsets from each seed in turn (at most 10000 in all).
 fn offsets(node: &Node<'_, '_>) -> Result<Vec<[f64; 2]>, ManifestError> {
     if node.is_table() {
-        let t = node.as_table(&["random", "seed"])?;
+        let t = node.as_table(&["random", "seed", "seeds"])?;
         let count = t
             .require("random", "the number of random offsets (1 to 10000)")?
-            .as_integer(1, 10_000)?;
-        let seed = match t.get("seed") {
-            Some(s) => s.as_integer(0, i64::MAX)? as u64,
-            None => 0,
+            .as_integer(1, 10_000)? as usize;
+        let seeds: Vec<u64> = match (t.get("seed"), t.get("seeds")) {
+            (Some(s), Some(_)) => {
+                return Err(s.error("give `seed` or `seeds`, not both".into()));
+            }
+            (Some(s), None) => vec![s.as_integer(0, i64::MAX)? as u64],
+            (None, Some(list)) => {
+                let items = list.as_array("a list of offset seeds such as [2, 3, 4]")?;
+                if items.is_empty() || items.len() * count > 10_000 {
+                    return Err(list.error(format!(
+                        "{} seeds of {count} offsets each: give 1 to {} seeds (10000 offsets \
+                         in all)",
+                        items.len(),
+                        10_000 / count
+                    )));
+                }
+                let mut out: Vec<u64> = Vec::with_capacity(items.len());
+                for item in &items {
+                    let s = item.as_integer(0, i64::MAX)? as u64;
+                    if out.contains(&s) {
+                        return Err(item.error(format!("offset seed {s} is listed twice")));
+                    }
+                    out.push(s);
+                }
+                out
+            }
+            (None, None) => vec![0],
         };
-        let mut rng = SplitMix64::new(seed);
-        return Ok((0..count)
-            .map(|_| {
+        let mut out = Vec::with_capacity(seeds.len() * count);
+        for seed in seeds {
+            let mut rng = SplitMix64::new(seed);
+            out.extend((0..count).map(|_| {
                 let fx = rng.next_f64();
                 [fx, rng.next_f64()]
-            })
-            .collect());
+            }));
+        }
+        return Ok(out);
     }
     let expected = "an offset [fx, fy] in units of dr, a list of them, or \
                     { random = 20, seed = 1 }";

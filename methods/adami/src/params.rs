@@ -2,7 +2,7 @@
 
 use std::ops::Bound::{Excluded, Included};
 
-use bcbench_core::{Error, check_param};
+use bcbench_core::{Error, SearchRange, TunedParam, Tuning, check_param};
 
 /// Parameters of [`crate::Adami`], as written in a manifest (every field optional).
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
@@ -17,6 +17,22 @@ pub struct AdamiParams {
     /// (1, 3]: at 1 or below a dummy could have no fluid particle in its kernel.
     pub support: f64,
 }
+
+/// What the tuning protocol searches: the kernel support, which the paper leaves to the
+/// user (Adami et al. 2012, Sect. 2.3, give the kernel, not its radius relative to `r_e`).
+pub const TUNING: Tuning = Tuning {
+    tuned: &[TunedParam {
+        name: "support",
+        range: SearchRange::Real {
+            lo: 1.05,
+            hi: 2.0,
+            step: 0.05,
+        },
+        why: "the kernel radius is the user's choice in the source; above 1 (a dummy always \
+              has fluid in its kernel) up to about twice r_e",
+    }],
+    fixed: &[],
+};
 
 impl Default for AdamiParams {
     fn default() -> Self {

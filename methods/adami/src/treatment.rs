@@ -19,6 +19,7 @@ bcbench_core::validated_plugin!(Adami(AdamiParams) {
     name: "adami",
     summary: "dummy particles: kernel average of fluid pressures extrapolated with the Neumann datum",
     reference: "Adami, Hu & Adams, J. Comput. Phys. 231 (2012) 7057-7075, doi:10.1016/j.jcp.2012.05.005",
+    tuning: &crate::params::TUNING,
 });
 
 /// The kernel average of the fluid pressures around `x`, each extrapolated to `x` with

@@ -41,6 +41,7 @@ pub use treatment::{
     Affine, BoundaryProbe, BoundaryTreatment, Closure, Discretisation, ExtraNode, Ghost, NodeRef,
     Row, Setup,
 };
+pub use tuning::{FixedParam, ParamValue, SearchRange, TunedParam, Tuning, TuningError};
 
 /// A point or a vector of the plane, in f64.
 pub type Vec2 = nalgebra::Vector2<f64>;
@@ -69,3 +70,4 @@ pub mod taylor;
 #[cfg(any(test, feature = "testing"))]
 pub mod testing;
 mod treatment;
+mod tuning;

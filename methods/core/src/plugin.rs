@@ -2,7 +2,9 @@
 
 use std::ops::{Bound, RangeBounds};
 
-use crate::{BoundaryTreatment, ConditionKind, Error, InteriorScheme, Layout, Piece, Problem};
+use crate::{
+    BoundaryTreatment, ConditionKind, Error, InteriorScheme, Layout, Piece, Problem, Tuning,
+};
 
 /// What the registry prints about a plugin.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -155,7 +157,8 @@ pub fn check_param(
 
 /// Implements [`Plugin`] for a struct `{ params: P }` whose parameters check themselves
 /// (`P::validate(&self) -> Result<(), Error>`): `from_params` validates, then keeps them.
-/// Without `(P)`, for a unit struct without parameters (`Params = ()`).
+/// Without `(P)`, for a unit struct without parameters (`Params = ()`). An optional last
+/// entry `tuning: &TUNING` registers the [`Tuning`] declared beside `P` ([`Plugin::TUNING`]).
 ///
 /// ```
 /// # use bcbench_core::{BoundaryTreatment, Discretisation, Error, Setup};
@@ -193,7 +196,8 @@ macro_rules! validated_plugin {
     ($ty:ident $(($params:ty))? {
         name: $name:expr,
         summary: $summary:expr,
-        reference: $reference:expr $(,)?
+        reference: $reference:expr
+        $(, tuning: $tuning:expr)? $(,)?
     }) => {
         impl $crate::Plugin for $ty {
             const INFO: $crate::PluginInfo = $crate::PluginInfo {
@@ -202,6 +206,7 @@ macro_rules! validated_plugin {
                 reference: $reference,
             };
             type Params = $crate::validated_plugin!(@params $($params)?);
+            $(const TUNING: ::std::option::Option<&'static $crate::Tuning> = Some($tuning);)?
 
             fn from_params(params: Self::Params) -> ::std::result::Result<Self, $crate::Error> {
                 $crate::validated_plugin!(@build params $($params)?)
@@ -257,13 +262,15 @@ macro_rules! boundary_plugin {
         name: $name:expr,
         summary: $summary:expr,
         reference: $reference:expr,
+        $(tuning: $tuning:expr,)?
         capabilities: $capabilities:expr,
         discretise: $discretise:expr $(,)?
     }) => {
         $crate::validated_plugin!($ty $(($params))? {
             name: $name,
             summary: $summary,
-            reference: $reference,
+            reference: $reference
+            $(, tuning: $tuning)?
         });
 
         impl $crate::BoundaryTreatment for $ty {
@@ -292,6 +299,11 @@ pub trait Plugin: Sized + Send + Sync + 'static {
     const INFO: PluginInfo;
     /// Tuning parameters; every field has a documented default.
     type Params: serde::de::DeserializeOwned + serde::Serialize + Default + std::fmt::Debug;
+    /// Which parameters the tuning protocol searches (and over what range) and which the
+    /// method's source fixes, declared beside `Params`; `None` for a plugin that is not
+    /// tuned (an interior scheme keeps its published definition; a treatment without
+    /// parameters has nothing to tune).
+    const TUNING: Option<&'static Tuning> = None;
     /// Validates the parameters and builds the plugin.
     fn from_params(params: Self::Params) -> Result<Self, Error>;
 }

@@ -20,6 +20,7 @@ bcbench_core::boundary_plugin!(FixedGhost(FixedGhostParams) {
     // have not been measured, so they are not declared.
     // The natural layout: the wall half a spacing from the first fluid and ghost layers (see
     // the README, "Placement").
+    tuning: &crate::params::TUNING,
     capabilities: Capabilities::convex(
         Layout::CellCentred,
         "Marrone et al. 2011: ghosts mirror the fluid across the wall, half a spacing from the first fluid layer",

@@ -1,7 +1,7 @@
 //! Tuning parameters of LRBP. The paper leaves these choices open; each default is one
 //! defensible reading, explained in the crate README.
 
-use bcbench_core::{Error, check_param};
+use bcbench_core::{Error, FixedParam, ParamValue, SearchRange, TunedParam, Tuning, check_param};
 
 /// Parameters of [`crate::Lrbp`]. Every field has a default; a manifest may set any of them.
 ///
@@ -78,6 +78,92 @@ pub struct LrbpParams {
     /// `dr`. Default 1.
     pub probe_spacing: f64,
 }
+
+/// What the tuning protocol searches: the rules this implementation adds to the paper and
+/// their radius and threshold (the parameters `LRBP (paper)` switches off). The
+/// construction parameters the paper leaves open but that define `LRBP (paper)` too are
+/// fixed at the implementation's reading of the paper, so that `LRBP (paper)` stays the
+/// paper's construction and is not tuned (README, "Parameters" and "The paper-literal LRBP");
+/// the quadrature parameters are fixed by exactness, the probes are a measurement.
+pub const TUNING: Tuning = Tuning {
+    tuned: &[
+        TunedParam {
+            name: "g_radius",
+            range: SearchRange::Real {
+                lo: 0.8,
+                hi: 1.3,
+                step: 0.05,
+            },
+            why: "an addition (the paper's G rows use the D rows' disc, Fig. 1d); from about R \
+                  to about 4/π h",
+        },
+        TunedParam {
+            name: "min_cell_conditioning",
+            range: SearchRange::Real {
+                lo: 0.0,
+                hi: 0.02,
+                step: 0.001,
+            },
+            why: "an addition (the paper writes Eq. 6 at every node); 0 (off) to 0.02",
+        },
+        TunedParam {
+            name: "reflex_d_nodes",
+            range: SearchRange::Choice(&[ParamValue::Bool(true), ParamValue::Bool(false)]),
+            why: "an addition (the paper's shapes have no reflex vertex, Section 2.4.1)",
+        },
+        TunedParam {
+            name: "wide_g_rows",
+            range: SearchRange::Choice(&[ParamValue::Bool(true), ParamValue::Bool(false)]),
+            why: "an addition (Fig. 1d: the G row's region is the sector of the same disc)",
+        },
+    ],
+    fixed: &[
+        FixedParam {
+            name: "h_factor",
+            source: "Sun et al. 2023, Fig. 1 and Fig. 4: the background particles are the \
+                     lattice sites, h = dr",
+        },
+        FixedParam {
+            name: "band_margin",
+            source: "shared with LRBP (paper); 0.5 dr completes every interior stencil \
+                     (README, Parameters)",
+        },
+        FixedParam {
+            name: "d_inner",
+            source: "shared with LRBP (paper): the G/D threshold of Section 2.4.1's reading",
+        },
+        FixedParam {
+            name: "radius",
+            source: "shared with LRBP (paper): R = √(2/3) h gives the compact fourth-order \
+                     9-point stencil of Eq. 6 on a full disc",
+        },
+        FixedParam {
+            name: "g_cell_offset",
+            source: "shared with LRBP (paper): the centroid 4/(3π) of a half disc",
+        },
+        FixedParam {
+            name: "anchor_gap",
+            source: "shared with LRBP (paper): reproduces the paper's anchors between wall \
+                     particles on its shapes",
+        },
+        FixedParam {
+            name: "line_points",
+            source: "quadrature exactness (Eq. 7): round-off on the patch test",
+        },
+        FixedParam {
+            name: "max_arc_span",
+            source: "quadrature exactness (Eq. 7): round-off on arcs",
+        },
+        FixedParam {
+            name: "radial_points",
+            source: "quadrature exactness (Eq. 8-9): exact for degree-6 sources",
+        },
+        FixedParam {
+            name: "probe_spacing",
+            source: "where the wall pressure is read back: a measurement, not the method",
+        },
+    ],
+};
 
 impl Default for LrbpParams {
     fn default() -> Self {

@@ -25,6 +25,7 @@ bcbench_core::boundary_plugin!(Lrbp(LrbpParams) {
     // are cut exactly, without assuming convexity) and perturbed particles.
     // Its natural layout is the paper's: background nodes on the box's walls, the first fluid
     // row a spacing inside (Figs. 4, 6 and 9).
+    tuning: &crate::params::TUNING,
     capabilities: Capabilities::all(
         Layout::VertexCentred,
         "Sun et al. 2023, Figs. 4, 6, 9: background nodes on the walls, fluid from dr inside",

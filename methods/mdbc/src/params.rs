@@ -1,6 +1,6 @@
 //! Tuning parameters of the modified dynamic boundary condition.
 
-use bcbench_core::Error;
+use bcbench_core::{Error, SearchRange, TunedParam, Tuning};
 use bcbench_wall_sites::Plane;
 use bcbench_wall_sites::fit::check_fit_params;
 
@@ -32,6 +32,28 @@ pub struct MdbcParams {
     /// wall row then interpolates at the first fluid row. Must lie in (0, 2].
     pub min_image: f64,
 }
+
+/// What the tuning protocol searches: the interpolation kernel's support and the smallest
+/// image distance `min_image`, both left open by the source; the plane is fixed (the wall
+/// where it lies, derived from the layout: the README, "Placement"), and `min_rcond` is a
+/// degeneracy guard, not an accuracy knob.
+pub const TUNING: Tuning = Tuning {
+    tuned: &[
+        TunedParam {
+            name: "support",
+            range: SearchRange::Real {
+                lo: 0.9,
+                hi: 2.0,
+                step: 0.05,
+            },
+            why: "English et al. 2022 (Sect. 2.2) interpolate at the ghost node over the kernel \
+                  of the SPH scheme, whose radius is the user's choice; from just under r_e \
+                  to about twice it",
+        },
+        bcbench_wall_sites::fit::MIN_IMAGE_TUNED,
+    ],
+    fixed: &bcbench_wall_sites::fit::FIT_FIXED,
+};
 
 impl Default for MdbcParams {
     fn default() -> Self {

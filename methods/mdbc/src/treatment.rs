@@ -21,6 +21,7 @@ bcbench_core::boundary_plugin!(Mdbc(MdbcParams) {
     // have not been measured, so they are not declared.
     // The natural layout: the boundary interface half a spacing from the first fluid layer
     // (see the README, "Placement").
+    tuning: &crate::params::TUNING,
     capabilities: Capabilities::convex(
         Layout::CellCentred,
         "English et al. 2022: interface dp/2 from the first fluid layer; DualSPHysics examples/flexstruc/01_DamBreak/CaseDambreak2D_FSI_mDBC_Def.xml",

@@ -2,7 +2,7 @@
 
 use std::ops::Bound::{Excluded, Included};
 
-use bcbench_core::{Error, check_param};
+use bcbench_core::{Error, SearchRange, TunedParam, Tuning, check_param};
 
 /// Parameters of [`crate::Mirror`]. Every field has a default; a manifest may set any of them.
 ///
@@ -16,6 +16,22 @@ pub struct MirrorParams {
     /// the smallest value that completes every support; larger values only add unused images.
     pub reach: f64,
 }
+
+/// What the tuning protocol searches: the reach of the images, which the source leaves open
+/// (Xie, Koshizuka & Oka 2004 mirror the particles "near" the wall).
+pub const TUNING: Tuning = Tuning {
+    tuned: &[TunedParam {
+        name: "reach",
+        range: SearchRange::Real {
+            lo: 0.8,
+            hi: 1.5,
+            step: 0.05,
+        },
+        why: "the source mirrors the particles near the wall without a distance; below 1 \
+              some supports are incomplete, so from 0.8 to 1.5 r_e",
+    }],
+    fixed: &[],
+};
 
 impl Default for MirrorParams {
     fn default() -> Self {

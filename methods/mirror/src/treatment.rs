@@ -27,6 +27,7 @@ bcbench_core::validated_plugin!(Mirror(MirrorParams) {
     summary: "mirror particles: images of near-wall particles across the wall, plus corner images",
     reference: "Xie, H.; Koshizuka, S.; Oka, Y. Modelling of a single drop impact onto liquid \
                 film using particle method. Int. J. Numer. Methods Fluids 2004, 45, 1009–1023",
+    tuning: &crate::params::TUNING,
 });
 
 impl BoundaryTreatment for Mirror {

@@ -1,6 +1,6 @@
 //! Tuning parameters of the virtual particle method.
 
-use bcbench_core::{Error, check_param};
+use bcbench_core::{Error, ParamValue, SearchRange, TunedParam, Tuning, check_param};
 
 /// Parameters of [`crate::Vpm`]. Every field has a default; a manifest may set any of them.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
@@ -28,6 +28,39 @@ pub enum DummyRule {
     /// The nearest fluid particle (Sun et al. 2023, Introduction).
     Fluid,
 }
+
+/// What the tuning protocol searches: the dummy rule (the sources differ: Koshizuka & Oka
+/// copy the wall particle, Sun et al. 2023's Introduction the fluid particle), the depth of
+/// the dummy layers and the depth below which an empty site is a wall particle.
+pub const TUNING: Tuning = Tuning {
+    tuned: &[
+        TunedParam {
+            name: "dummy_rule",
+            range: SearchRange::Choice(&[ParamValue::Name("wall"), ParamValue::Name("fluid")]),
+            why: "the two sources copy different particles' pressures into the dummies",
+        },
+        TunedParam {
+            name: "dummy_depth",
+            range: SearchRange::Real {
+                lo: 0.5,
+                hi: 1.5,
+                step: 0.05,
+            },
+            why: "the sources fill 'enough' dummy layers; half to one and a half r_e",
+        },
+        TunedParam {
+            name: "wall_depth",
+            range: SearchRange::Real {
+                lo: 0.25,
+                hi: 0.75,
+                step: 0.05,
+            },
+            why: "the sources place wall particles on the wall of a box; off the lattice the \
+                  depth of the staircase is open",
+        },
+    ],
+    fixed: &[],
+};
 
 impl Default for VpmParams {
     fn default() -> Self {

@@ -17,6 +17,7 @@ bcbench_core::validated_plugin!(Vpm(VpmParams) {
     name: "vpm",
     summary: "virtual particles: PPE wall particles plus dummy layers copying the wall pressure",
     reference: "Koshizuka & Oka, Nucl. Sci. Eng. 123 (1996) 421-434",
+    tuning: &crate::params::TUNING,
 });
 
 /// A lattice site next to the wall.

@@ -5,7 +5,9 @@
 
 use std::ops::Bound::{Excluded, Included};
 
-use bcbench_core::{Affine, CellList, Error, NodeRef, Vec2, check_param};
+use bcbench_core::{
+    Affine, CellList, Error, FixedParam, NodeRef, SearchRange, TunedParam, Vec2, check_param,
+};
 
 use crate::Plane;
 use nalgebra::{Matrix3, Vector3};
@@ -111,6 +113,35 @@ pub fn shepard(cells: &CellList, x: Vec2, radius: f64, near: &mut Vec<usize>) ->
     let sum: f64 = kernel.iter().map(|k| k.1).sum();
     (sum > 0.0).then(|| Weights::shepard(kernel.into_iter(), sum))
 }
+
+/// The tuning declaration of `min_image`, shared by the treatments that mirror across the
+/// wall (`ghost`, `mdbc`): the sources mirror across the wall and say nothing of sites on or
+/// next to it.
+pub const MIN_IMAGE_TUNED: TunedParam = TunedParam {
+    name: "min_image",
+    range: SearchRange::Real {
+        lo: 0.5,
+        hi: 1.5,
+        step: 0.05,
+    },
+    why: "the source mirrors across the wall and says nothing of sites on or next to it; half \
+          to one and a half spacings",
+};
+
+/// The fit parameters those treatments fix: `min_rcond` (a degeneracy guard) and `plane`
+/// (the wall where it lies).
+pub const FIT_FIXED: [FixedParam; 2] = [
+    FixedParam {
+        name: "min_rcond",
+        source: "a degeneracy guard far below every measured fit (README, Parameters), not an \
+                 accuracy parameter",
+    },
+    FixedParam {
+        name: "plane",
+        source: "the wall itself, where it lies relative to the lattice (the source's mirror \
+                 across the wall; README, Placement)",
+    },
+];
 
 /// Checks the parameters shared by the mirror-site treatments: the kernel radius `support`
 /// (units of `r_e`) in (0.5, 3], `min_rcond` in [0, 1), the Neumann plane ([`Plane`]: `"auto"`
