@@ -14,6 +14,7 @@ mod fuzz;
 mod layouts;
 mod manifest_errors;
 mod pair_orders;
+mod problems;
 mod set_faults;
 mod shard;
 mod tuning;
