@@ -196,7 +196,10 @@ pub fn build(
              concave corners of the first two and meet LRBP on the hexagon. Per treatment, \
              shape and spacing: the median relative L2 error over the offsets and the ratio of \
              the largest to the median; per treatment and shape, the order of the median. A \
-             treatment that declines a shape has one row, with its reason.\n\n",
+             treatment that declines a shape has one row, with its reason.\n\n\
+             Held out: the offsets are 4 from each of the offset seeds 2 to 6 \
+             (`experiments/placement.toml`), none of which tuning saw; seed 1, on which \
+             LRBP's added rules were first designed, is not among them.\n\n",
         );
         text.table(&t);
         text.push_str(&placement_findings(&stats));

@@ -17,3 +17,4 @@ mod pair_orders;
 mod problems;
 mod set_faults;
 mod shard;
+mod tuning;
