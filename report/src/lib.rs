@@ -4,8 +4,9 @@
 //! - [`table`]: [`Table`], a small column store written as CSV, Parquet and Markdown;
 //! - [`figure`]: drawing a figure once for PNG and SVG with plotters ([`figure::render`]),
 //!   with the common frame, mesh, legend, tick and colour helpers;
-//! - [`stats`]: descriptive statistics, bootstrap intervals and the Wilcoxon signed-rank test
-//!   of paired comparisons;
+//! - [`stats`]: descriptive statistics, bootstrap intervals, the Wilcoxon signed-rank test
+//!   of paired comparisons, their median error ratio with its interval, Holm's adjustment and
+//!   convergence orders with their fit interval;
 //! - [`logs`]: reading one experiment's run log from a results directory
 //!   ([`load_experiment`]) and the error of a report that cannot be built ([`ReportError`]);
 //! - [`document`]: a report as data, parts of sections of blocks (prose, tables, figures,
@@ -26,9 +27,9 @@ pub use logs::{ExperimentLog, ReportError, load_experiment};
 pub use pages::{MAX_PAGE_BYTES, Report, check_links, write_markdown};
 pub use site::write_site;
 pub use stats::{
-    BOOTSTRAP_RESAMPLES, BOOTSTRAP_SEED, Describe, Paired, WILCOXON_EXACT_MAX, Wilcoxon,
-    WilcoxonMethod, bootstrap_mean_ci, describe, median, paired, quantile_sorted, std_dev,
-    wilcoxon_signed_rank,
+    BOOTSTRAP_RESAMPLES, BOOTSTRAP_SEED, Describe, OrderFit, Paired, RatioCi, WILCOXON_EXACT_MAX,
+    Wilcoxon, WilcoxonMethod, bootstrap_mean_ci, describe, holm, median, median_ratio_ci,
+    order_fit, paired, quantile_sorted, std_dev, student_t_quantile, wilcoxon_signed_rank,
 };
 pub use table::{Cells, Table, TableFiles, format_number};
 

@@ -4,13 +4,24 @@
 //! - [`describe`]: n, mean, sample standard deviation, median, minimum, maximum, quartiles and
 //!   a percentile bootstrap confidence interval of the mean ([`bootstrap_mean_ci`], seeded);
 //! - [`paired`]: wins, the Wilcoxon signed-rank test ([`wilcoxon_signed_rank`]) and the median
-//!   of the ratios a_i / b_i.
+//!   of the ratios a_i / b_i;
+//! - [`effect`]: the effect size of a paired comparison, the median ratio with a seeded
+//!   bootstrap interval ([`median_ratio_ci`]), and Holm's step-down adjustment of a family of
+//!   p-values ([`holm`]);
+//! - [`fit`]: a convergence order as the least-squares slope of log e against log dr with its
+//!   Student-t fit interval over the grids ([`order_fit`]).
 //!
 //! # note
 //! Inputs are finite numbers; the callers drop missing values first. Quantiles interpolate
 //! linearly between order statistics (Hyndman and Fan's type 7, the default of R and NumPy).
 
 use bcbench_core::SplitMix64;
+
+pub mod effect;
+pub mod fit;
+
+pub use effect::{RatioCi, holm, median_ratio_ci};
+pub use fit::{OrderFit, order_fit, student_t_quantile};
 
 /// Resamples of the bootstrap used by the report.
 pub const BOOTSTRAP_RESAMPLES: usize = 10_000;
@@ -56,7 +67,7 @@ pub fn std_dev(x: &[f64]) -> f64 {
     (x.iter().map(|v| (v - m).powi(2)).sum::<f64>() / (x.len() - 1) as f64).sqrt()
 }
 
-fn sorted(x: &[f64]) -> Vec<f64> {
+pub(crate) fn sorted(x: &[f64]) -> Vec<f64> {
     let mut s = x.to_vec();
     s.sort_by(f64::total_cmp);
     s
