@@ -389,6 +389,12 @@ pub struct Case {
     pub seed: u64,
     /// The method pair.
     pub method: Arc<MethodSpec>,
+    /// How many times the experiment runs this case (`[experiment] repeats`; 1 for most).
+    pub repeats: u32,
+    /// Which of those runs this is, from 0. With more than one repeat it is part of the
+    /// canonical form, so that every repeat is a case of its own (its own id, series and cache
+    /// entry) whose record differs from the others' only in its timings.
+    pub repeat: u32,
 }
 
 impl Case {
@@ -421,6 +427,9 @@ impl Case {
         }
         if with_resolution {
             v["resolution"] = serde_json::to_value(self.resolution).unwrap_or_default();
+        }
+        if self.repeats > 1 {
+            v["repeat"] = self.repeat.into();
         }
         v.to_string()
     }
@@ -455,6 +464,8 @@ mod tests {
             particles: ParticleSpec::default(),
             seed: 0,
             method: Arc::new(MethodSpec::new("vpm", "mps")),
+            repeats: 1,
+            repeat: 0,
         }
     }
 

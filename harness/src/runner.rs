@@ -159,6 +159,56 @@ pub(crate) fn run_prepared(
     (record, fields)
 }
 
+/// Checks that the repeats of every repeated case (consecutive cases with more than one
+/// [`Case::repeats`] and repeat indices 0, 1, …) gave the same results to the bit: the same record without
+/// its identity, timings and provenance ([`RunRecord::comparable`] with the ids cleared) and,
+/// where kept, the same pressures. A repeat that differs marks every record of its case
+/// `failed`, saying which repeat differed: timings of a solve that is not deterministic do
+/// not time the same work.
+pub(crate) fn check_repeats(
+    cases: &[Case],
+    records: &mut [RunRecord],
+    fields: &[Option<RunFields>],
+) {
+    let text = |r: &RunRecord| {
+        let mut r = r.clone();
+        r.case_id.clear();
+        r.series_id.clear();
+        r.comparable()
+    };
+    let bits = |f: &Option<RunFields>| {
+        f.as_ref()
+            .map(|f| f.p_num.iter().map(|v| v.to_bits()).collect::<Vec<_>>())
+    };
+    let mut start = 0;
+    while start < records.len() {
+        let mut end = start + 1;
+        while end < records.len()
+            && cases[end].repeats > 1
+            && cases[end].repeat == cases[end - 1].repeat + 1
+        {
+            end += 1;
+        }
+        let (first, first_bits) = (text(&records[start]), bits(&fields[start]));
+        let differs = (start + 1..end).find(|&k| {
+            let p = bits(&fields[k]);
+            text(&records[k]) != first || (p.is_some() && first_bits.is_some() && p != first_bits)
+        });
+        if let Some(k) = differs {
+            for r in &mut records[start..end] {
+                r.status = Status::Failed;
+                r.message = format!(
+                    "repeat {} of {} gave other results than repeat 1 (the solve is not \
+                     deterministic, so its timings do not time the same work)",
+                    k - start + 1,
+                    end - start
+                );
+            }
+        }
+        start = end;
+    }
+}
+
 /// A record holding the case's inputs, its identity and the given parameters, before any run:
 /// `failed`, with no result.
 fn blank_record(
@@ -309,4 +359,97 @@ fn execute(
         pf.p_exact.push(ev.probe_exact[k]);
     }
     Ok(Outcome::Solved(Some(Box::new(fields))))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::Manifest;
+
+    fn cases(repeats: u32) -> Vec<Case> {
+        let text = format!(
+            r#"
+[experiment]
+name = "timing"
+repeats = {repeats}
+[[problem]]
+name = "box"
+shape = {{ kind = "rectangle", x0 = 0, y0 = 0, x1 = "2*pi", y1 = "2*pi" }}
+[particles]
+n = [11, 13]
+[[method]]
+boundary = "vpm"
+interior = "mps"
+"#
+        );
+        let registry = crate::test_registry();
+        Manifest::parse(Path::new("timing.toml"), &text, &registry)
+            .expect("valid manifest")
+            .cases()
+    }
+
+    #[test]
+    fn repeats_are_cases_of_their_own_with_identical_results() {
+        let registry = crate::test_registry();
+        let repeated = cases(3);
+        assert_eq!(repeated.len(), 2 * 3);
+        let repeat: Vec<u32> = repeated.iter().map(|c| c.repeat).collect();
+        assert_eq!(repeat, [0, 1, 2, 0, 1, 2]);
+        let options = RunOptions {
+            keep_fields: true,
+            ..Default::default()
+        };
+        let runs = run_cases(&repeated, &registry, &options);
+        let ids: std::collections::BTreeSet<&str> =
+            runs.iter().map(|r| r.0.case_id.as_str()).collect();
+        assert_eq!(ids.len(), 6, "every repeat has its own id");
+        for r in &runs {
+            assert_eq!(r.0.status, Status::Ok, "{}", r.0.message);
+        }
+        assert_eq!(
+            runs[0].0.l2.map(f64::to_bits),
+            runs[2].0.l2.map(f64::to_bits)
+        );
+        // The orders are those of each repeat's own series, as without repeats.
+        let once = run_cases(&cases(1), &registry, &options);
+        assert_eq!(runs[3].0.order_l2, once[1].0.order_l2);
+        assert!(runs[3].0.order_l2.is_some());
+        // One case's id does not change with repeats = 1.
+        assert_eq!(
+            once[0].0.case_id,
+            run_case(&cases(1)[0], &registry, false).0.case_id
+        );
+    }
+
+    #[test]
+    fn a_repeat_with_other_results_fails_its_case() {
+        let cases = cases(3);
+        let record = |l2: f64| RunRecord {
+            status: Status::Ok,
+            l2: Some(l2),
+            setup_s: Some(l2),
+            ..RunRecord::default()
+        };
+        let mut records = vec![
+            record(0.5),
+            record(0.5),
+            record(0.5),
+            record(0.25),
+            record(0.25),
+            record(0.25 * (1.0 + f64::EPSILON)),
+        ];
+        // Timings may differ between repeats.
+        records[1].setup_s = Some(9.0);
+        let fields = vec![None; 6];
+        check_repeats(&cases, &mut records, &fields);
+        assert!(records[..3].iter().all(|r| r.status == Status::Ok));
+        for r in &records[3..] {
+            assert_eq!(r.status, Status::Failed);
+            assert!(
+                r.message.starts_with("repeat 3 of 3 gave other results"),
+                "{}",
+                r.message
+            );
+        }
+    }
 }

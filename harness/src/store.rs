@@ -232,7 +232,8 @@ fn lookup(
 
 /// Runs every case on the current rayon pool, reading each case whose key is in `store` and
 /// storing each computed case (not failed ones) as soon as it finishes. Each case's plugins
-/// are built once, and its id is computed once. Returns the results in case order with the
+/// are built once, and its id is computed once. The repeats of a case ([`Case::repeats`] > 1)
+/// must agree to the bit ([`crate::runner::check_repeats`]). Returns the results in case order with the
 /// orders filled in; fields are kept when `options.keep_fields` is set.
 pub fn run_cached(
     cases: &[Case],
@@ -285,6 +286,7 @@ pub fn run_cached(
         .collect();
     let (mut records, fields): (Vec<RunRecord>, Vec<Option<RunFields>>) =
         results.into_iter().unzip();
+    crate::runner::check_repeats(cases, &mut records, &fields);
     fill_orders(&mut records);
     let hits = hits.into_inner() as usize;
     let stats = CacheStats {

@@ -240,6 +240,8 @@ impl Battery {
                 particles,
                 seed,
                 method: Arc::clone(&method),
+                repeats: 1,
+                repeat: 0,
             }
         };
         let mut out = Vec::new();

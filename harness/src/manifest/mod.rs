@@ -5,6 +5,7 @@
 //! [experiment]
 //! name = "convergence"
 //! description = "optional"
+//! repeats = 1                        # optional: run every case this many times (timings)
 //!
 //! [[problem]]
 //! name = "box"
@@ -17,7 +18,7 @@
 //! [particles]
 //! n = [21, 41, 81]                   # or dr = [0.1, 0.05]
 //! re_factor = 2.1
-//! noise = 0.0                        # in units of dr
+//! noise = 0.0                        # in units of dr, or a list: [0.05, 0.1, 0.2]
 //! seeds = [0]                        # or { count = 50, first = 1 }
 //! clearance = 0.5
 //! layout = "vertex-centred"          # or "cell-centred", or both: ["vertex-centred", "cell-centred"]
@@ -41,8 +42,11 @@
 //! what would be valid.
 //!
 //! # note
-//! Cases are ordered problems × resolutions × layouts × offsets × seeds × methods, in
-//! manifest order.
+//! Cases are ordered problems × resolutions × noise radii × layouts × offsets × seeds ×
+//! methods, in manifest order, each repeated `repeats` times in a row: every repeat is a case
+//! of its own (its index is part of its canonical form, so its own id and cache entry), and
+//! [`crate::run_cached`] checks that the repeats' results are bit-identical, so that their
+//! records differ only in their timings.
 
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
@@ -122,7 +126,12 @@ pub struct ExperimentInfo {
     pub name: String,
     /// Free text.
     pub description: String,
+    /// How many times every case runs (1 to [`MAX_REPEATS`]; 1 unless the manifest says).
+    pub repeats: u32,
 }
+
+/// The most repeats `[experiment] repeats` may ask for.
+pub const MAX_REPEATS: i64 = 100;
 
 /// A validated manifest.
 #[derive(Debug, Clone, PartialEq)]
@@ -144,6 +153,9 @@ pub struct Manifest {
     pub offsets: Vec<[f64; 2]>,
     /// The perturbation seeds.
     pub seeds: Vec<u64>,
+    /// The perturbation radii in units of `dr`, in manifest order; the first is
+    /// [`Manifest::particles`]' `noise`, the cases take theirs from this list.
+    pub noises: Vec<f64>,
     /// The method pairs, in manifest order.
     pub methods: Vec<Arc<MethodSpec>>,
 }
@@ -212,35 +224,49 @@ impl Manifest {
             layouts: lattice.layouts,
             offsets: lattice.offsets,
             seeds: lattice.seeds,
+            noises: lattice.noises,
             methods,
         };
         size::check(&manifest, &particles_node)?;
         Ok(manifest)
     }
 
-    /// Every case: problems × resolutions × layouts × offsets × seeds × methods, in that
-    /// nesting order.
+    /// Every case: problems × resolutions × noise radii × layouts × offsets × seeds ×
+    /// methods, in that nesting order, each `experiment.repeats` times in a row.
     pub fn cases(&self) -> Vec<Case> {
         let mut out = Vec::new();
         for problem in &self.problems {
             for resolution in &self.resolutions {
-                for &layout in &self.layouts {
+                for (&noise, &layout) in self
+                    .noises
+                    .iter()
+                    .flat_map(|n| self.layouts.iter().map(move |l| (n, l)))
+                {
                     for &offset in &self.offsets {
                         let particles = ParticleSpec {
                             layout,
                             offset,
+                            noise,
                             ..self.particles
                         };
                         for &seed in &self.seeds {
                             for method in &self.methods {
-                                out.push(Case {
+                                let case = Case {
                                     experiment: self.experiment.name.clone(),
                                     problem: Arc::clone(problem),
                                     resolution: *resolution,
                                     particles,
                                     seed,
                                     method: Arc::clone(method),
-                                });
+                                    repeats: self.experiment.repeats,
+                                    repeat: 0,
+                                };
+                                for repeat in 0..self.experiment.repeats {
+                                    out.push(Case {
+                                        repeat,
+                                        ..case.clone()
+                                    });
+                                }
                             }
                         }
                     }
@@ -266,7 +292,7 @@ fn tables<'d, 'i>(node: &Node<'d, 'i>, header: &str) -> Result<Vec<Node<'d, 'i>>
 fn experiment(root: &TableNode<'_, '_>) -> Result<ExperimentInfo, ManifestError> {
     let t = root
         .require("experiment", "an [experiment] table with a `name`")?
-        .as_table(&["name", "description"])?;
+        .as_table(&["name", "description", "repeats"])?;
     let name_node = t.require(
         "name",
         "the experiment's name (letters, digits, `-`, `_`, `.`)",
@@ -287,7 +313,15 @@ fn experiment(root: &TableNode<'_, '_>) -> Result<ExperimentInfo, ManifestError>
         Some(d) => d.as_str("a string")?.to_string(),
         None => String::new(),
     };
-    Ok(ExperimentInfo { name, description })
+    let repeats = match t.get("repeats") {
+        Some(r) => r.as_integer(1, MAX_REPEATS)? as u32,
+        None => 1,
+    };
+    Ok(ExperimentInfo {
+        name,
+        description,
+        repeats,
+    })
 }
 
 fn method(

@@ -17,6 +17,7 @@ pub(super) struct ParticleTables {
     pub resolutions: Vec<Resolution>,
     pub spec: ParticleSpec,
     pub seeds: Vec<u64>,
+    pub noises: Vec<f64>,
     pub layouts: Vec<Layout>,
     pub offsets: Vec<[f64; 2]>,
 }
@@ -120,21 +121,35 @@ pub(super) fn particles(
             )));
         }
     }
+    let mut noises = vec![spec.noise];
     if let Some(v) = t.get("noise") {
-        spec.noise = v.as_number()?;
-        if spec.noise < 0.0 {
-            return Err(v.error(format!(
-                "noise must be >= 0 (a radius in units of dr), got {}",
-                number(spec.noise)
-            )));
+        noises.clear();
+        let items = number_list(
+            &v,
+            "a radius in units of dr such as 0.1, or a list such as [0.05, 0.1]",
+        )?;
+        for item in &items {
+            let noise = item.as_number()?;
+            if noise < 0.0 {
+                return Err(item.error(format!(
+                    "noise must be >= 0 (a radius in units of dr), got {}",
+                    number(noise)
+                )));
+            }
+            if noise > 0.0 && noise >= spec.clearance {
+                return Err(item.error(format!(
+                    "noise = {} must stay below clearance = {} so that no particle leaves the \
+                     domain",
+                    number(noise),
+                    number(spec.clearance)
+                )));
+            }
+            if noises.contains(&noise) {
+                return Err(item.error(format!("noise = {} is listed twice", number(noise))));
+            }
+            noises.push(noise);
         }
-        if spec.noise > 0.0 && spec.noise >= spec.clearance {
-            return Err(v.error(format!(
-                "noise = {} must stay below clearance = {} so that no particle leaves the domain",
-                number(spec.noise),
-                number(spec.clearance)
-            )));
-        }
+        spec.noise = noises[0];
     }
     let seeds = match t.get("seeds") {
         None => vec![0],
@@ -152,6 +167,7 @@ pub(super) fn particles(
         resolutions,
         spec,
         seeds,
+        noises,
         layouts,
         offsets,
     })

@@ -25,10 +25,12 @@ pub(super) fn check(m: &Manifest, at: &Node<'_, '_>) -> Result<(), ManifestError
     let factors = [
         (m.problems.len(), "problems"),
         (m.resolutions.len(), "resolutions"),
+        (m.noises.len(), "noise radii"),
         (m.layouts.len(), "layouts"),
         (m.offsets.len(), "offsets"),
         (m.seeds.len(), "seeds"),
         (m.methods.len(), "methods"),
+        (m.experiment.repeats as usize, "repeats"),
     ];
     let cases = factors
         .iter()
