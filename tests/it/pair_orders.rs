@@ -1,5 +1,5 @@
 //! Every boundary × interior pair on the paper's three shapes, on both lattice layouts: the
-//! global L2 order of the Taylor–Green pressure under its exact Neumann data, n = 21, 41, 81
+//! global L2 order of the Taylor–Green pressure under its exact Neumann data, n = 21 to 81
 //! (`experiments/treatments.toml`, regular particles).
 //!
 //! The band comes from the order of the treatments: the first-order ones (`adami`, `ghost`,
