@@ -154,3 +154,39 @@ fn bad_layouts_and_offsets_are_located_errors() {
         assert!(err.starts_with("test.toml:"), "{err}");
     }
 }
+
+#[test]
+fn noise_radii_expand_inside_resolutions_and_are_checked() {
+    let text = box_manifest(
+        "[11, 21]",
+        "noise = [0.05, 0.2]\nseeds = [1, 2]",
+        &methods(&[("vpm", "mps")]),
+    );
+    let m = manifest(&text, &registry());
+    assert_eq!(m.noises, [0.05, 0.2]);
+    assert_eq!(m.particles.noise, 0.05);
+    let cases = m.cases();
+    assert_eq!(cases.len(), 2 * 2 * 2);
+    let order: Vec<(f64, u64)> = cases[..4]
+        .iter()
+        .map(|c| (c.particles.noise, c.seed))
+        .collect();
+    assert_eq!(order, [(0.05, 1), (0.05, 2), (0.2, 1), (0.2, 2)]);
+    // A scalar is a list of one.
+    let one = manifest(
+        &box_manifest("[11]", "noise = 0.1", &methods(&[("vpm", "mps")])),
+        &registry(),
+    );
+    assert_eq!(one.noises, [0.1]);
+    let vpm = methods(&[("vpm", "mps")]);
+    for (extra, want) in [
+        ("noise = [0.1, 0.1]", "listed twice"),
+        ("noise = [0.1, -0.1]", "must be >= 0"),
+        ("noise = [0.1, 0.6]", "below clearance"),
+        ("noise = []", "the list is empty"),
+    ] {
+        let err = error(&box_manifest("[11]", extra, &vpm));
+        assert!(err.contains(want), "{extra}: {err}");
+        assert!(err.starts_with("test.toml:"), "{err}");
+    }
+}
