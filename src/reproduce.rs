@@ -120,8 +120,9 @@ pub fn build_report(
     let reference = Reference::load(reference)?;
     let studies = Studies::load(results)?;
     let tables = report_tables(&studies, &reference);
-    let [regular, noisy] = treatments::load(results)?;
-    let treatment_tables = treatments::tables(&regular, &noisy, natural);
+    let [regular, noisy, timing] = treatments::load(results)?;
+    let mut treatment_tables = treatments::tables(&regular, &noisy, natural);
+    treatment_tables.extend(treatments::timing::table(&timing));
     let mut tables = tables;
     tables.extend(treatment_tables.iter().cloned());
     let table_dir = paper.join("tables");
@@ -139,7 +140,7 @@ pub fn build_report(
     let cost = bcbench_studies::cost_figure(&regular, natural, &paper.join("figures"))?;
     let link = cost.as_ref().map(|f| FigureLink::of(f, paper));
     figures.extend(cost);
-    let treatments = treatments::section(&treatment_tables, link, &regular, &noisy);
+    let treatments = treatments::section(&treatment_tables, link, &regular, &noisy, natural);
     let reviewer = Reviewer::load(results)?;
     figures.extend(reviewer::figures(
         &reviewer,

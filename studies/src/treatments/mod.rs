@@ -1,18 +1,21 @@
 //! The part "Which wall treatment?": every registered boundary treatment with every interior
-//! scheme on the box, the triangle, the quarter disc and the pentagon
-//! (`experiments/treatments.toml`, regular particles, n = 21, 41, 81) and on 20 perturbed
-//! layouts at n = 41 (`experiments/treatments-noisy.toml`).
+//! scheme on every shape of `experiments/treatments.toml` (regular particles, five grids) and
+//! of `experiments/treatments-noisy.toml` (perturbed particles: three noise radii, two grids,
+//! 20 seeds each), and the timing study `experiments/timing.toml` (repeated solves).
 //!
 //! Entry points: [`STUDIES`], [`load`], [`tables`], [`section`], and the figure
-//! [`crate::figures::cost_figure`].
+//! [`crate::figures::cost_figure`]. The modules: [`paired`] (one comparison with lrbp and its
+//! verdict), [`noisy`] (the perturbed-particle tables), [`ranking`] (the ranking in words that
+//! opens the part) and [`timing`] (the timing table).
 //!
 //! # note
 //! One table per interior scheme, one row per (shape, treatment, lattice layout), the rows of
 //! a shape ranked by their fluid L2 error at the finest grid, with a mark on the layout the
-//! treatment declares natural (the one it was designed for). The noisy columns pair each
-//! treatment with `lrbp` on the same seeds and layout (same particles for a given seed), with
-//! the two-sided Wilcoxon signed-rank test of [`crate::stats::paired`]. A declined pair keeps
-//! its row, with the treatment's reason.
+//! treatment declares natural (the one it was designed for), and the order as the
+//! least-squares slope of log L2 against log dr over the grids with its Student-t fit
+//! interval ([`crate::stats::order_fit`]). The perturbed-particle tables pair each treatment
+//! with `lrbp` on the same seeds and layout (same particles for a given seed). A declined
+//! pair keeps its row, with the treatment's reason.
 
 use std::collections::{BTreeMap, BTreeSet};
 use std::fmt::Write as _;
@@ -21,20 +24,29 @@ use std::path::Path;
 use bcbench_core::Layout;
 
 use crate::ReportError;
-use crate::stats::{median, paired};
+use crate::stats::{OrderFit, order_fit};
 use crate::{LogError, RunRecord, Status, decode_log};
+
+pub mod noisy;
+pub mod paired;
+pub mod ranking;
+pub mod timing;
 use bcbench_report::{Chart, ChartSpec, Doc, FigureLink, Part, Table};
 
-/// The added studies, in the order `reproduce` runs them: regular particles, then noisy.
-pub const STUDIES: [&str; 2] = ["treatments", "treatments-noisy"];
+/// The added studies, in the order `reproduce` runs them: regular particles, noisy ones, then
+/// the timing study.
+pub const STUDIES: [&str; 3] = ["treatments", "treatments-noisy", "timing"];
+
+/// The fewest grids an order's interval is shown for.
+pub const MIN_ORDER_GRIDS: usize = 4;
 
 /// The treatment every other one is compared with.
 const BASELINE: &str = "lrbp";
 
 /// The records of `results/<study>/runs.mcap` for each of [`STUDIES`] (empty when a log is
 /// missing).
-pub fn load(results: &Path) -> Result<[Vec<RunRecord>; 2], ReportError> {
-    let mut out: [Vec<RunRecord>; 2] = Default::default();
+pub fn load(results: &Path) -> Result<[Vec<RunRecord>; 3], ReportError> {
+    let mut out: [Vec<RunRecord>; 3] = Default::default();
     for (k, name) in STUDIES.iter().enumerate() {
         let path = results.join(name).join("runs.mcap");
         let bytes = match std::fs::read(&path) {
@@ -122,15 +134,20 @@ fn finest(regular: &[RunRecord]) -> BTreeMap<Key<'_>, &RunRecord> {
     out
 }
 
-/// Noisy L2 errors of each key, by seed.
-fn noisy_by_seed(noisy: &[RunRecord]) -> BTreeMap<Key<'_>, BTreeMap<u64, f64>> {
-    let mut out: BTreeMap<Key<'_>, BTreeMap<u64, f64>> = BTreeMap::new();
-    for r in noisy.iter().filter(|r| r.status == Status::Ok) {
-        if let Some(e) = r.l2.filter(|e| e.is_finite()) {
-            out.entry(key(r)).or_default().insert(r.seed, e);
+/// The order fit of every key of the regular study over its successful grids.
+fn fits(regular: &[RunRecord]) -> BTreeMap<Key<'_>, OrderFit> {
+    let mut points: BTreeMap<Key<'_>, (Vec<f64>, Vec<f64>)> = BTreeMap::new();
+    for r in regular.iter().filter(|r| r.status == Status::Ok) {
+        if let (Some(dr), Some(e)) = (r.dr, r.l2) {
+            let p = points.entry(key(r)).or_default();
+            p.0.push(dr);
+            p.1.push(e);
         }
     }
-    out
+    points
+        .into_iter()
+        .filter_map(|(k, (dr, e))| order_fit(&dr, &e, 0.95).map(|f| (k, f)))
+        .collect()
 }
 
 /// One row of a table.
@@ -141,26 +158,16 @@ struct Row {
     natural: bool,
     l2: Option<f64>,
     boundary_l2: Option<f64>,
-    order: Option<f64>,
+    order: Option<OrderFit>,
     cost: Option<f64>,
-    noisy_median: Option<f64>,
-    noisy_failed: u64,
-    wins: Option<u64>,
-    seeds: Option<u64>,
-    p_value: Option<f64>,
     note: String,
 }
 
 /// The rows of one interior scheme, shapes in study order, (treatment, layout) pairs ranked
 /// by L2; `natural` gives the layout a treatment declares natural.
-fn rows(
-    interior: &str,
-    regular: &[RunRecord],
-    noisy: &[RunRecord],
-    natural: &dyn Fn(&str) -> Layout,
-) -> Vec<Row> {
+fn rows(interior: &str, regular: &[RunRecord], natural: &dyn Fn(&str) -> Layout) -> Vec<Row> {
     let fine = finest(regular);
-    let seeds = noisy_by_seed(noisy);
+    let fits = fits(regular);
     let shapes = ordered(regular.iter().map(|r| r.problem.as_str()));
     let treatments = ordered(regular.iter().map(treatment));
     let layouts = ordered(regular.iter().map(|r| r.layout.as_str()));
@@ -175,29 +182,6 @@ fn rows(
                 continue;
             };
             let ok = r.status == Status::Ok;
-            let mine = seeds.get(&(interior, b, shape, layout));
-            let base = seeds.get(&(interior, BASELINE, shape, layout));
-            let noisy_failed = noisy
-                .iter()
-                .filter(|&n| key(n) == (interior, b, shape, layout))
-                .filter(|n| n.status == Status::Failed)
-                .count() as u64;
-            let noisy_median = mine.map(|m| median(&m.values().copied().collect::<Vec<_>>()));
-            let (mut wins, mut count, mut p_value) = (None, None, None);
-            if let (Some(m), Some(l)) = (mine, base)
-                && b != BASELINE
-            {
-                let (a, c): (Vec<f64>, Vec<f64>) = m
-                    .iter()
-                    .filter_map(|(s, x)| l.get(s).map(|y| (*x, *y)))
-                    .unzip();
-                if !a.is_empty() {
-                    let p = paired(&a, &c);
-                    wins = Some(p.wins_a as u64);
-                    count = Some(p.n as u64);
-                    p_value = p.wilcoxon.map(|w| w.p_value);
-                }
-            }
             let note = if ok {
                 String::new()
             } else {
@@ -210,16 +194,14 @@ fn rows(
                 natural: natural(registered(b)).as_str() == layout,
                 l2: r.l2.filter(|_| ok),
                 boundary_l2: r.boundary_l2.filter(|_| ok),
-                order: r.order_l2.filter(|_| ok),
+                order: fits
+                    .get(&(interior, b, shape, layout))
+                    .copied()
+                    .filter(|_| ok),
                 cost: match (r.setup_s, r.solve_s) {
                     (Some(a), Some(b)) if ok => Some(a + b),
                     _ => None,
                 },
-                noisy_median,
-                noisy_failed,
-                wins,
-                seeds: count,
-                p_value,
                 note,
             });
         }
@@ -248,8 +230,27 @@ fn node_counts(records: &[RunRecord]) -> String {
     n.iter().map(u64::to_string).collect::<Vec<_>>().join(", ")
 }
 
-/// One table per interior scheme (`treatments-<interior>`); none when the regular study has
-/// no runs. `natural` gives the layout each treatment declares natural (the registry's
+/// The noise radii of `records`, ascending, as `0.05, 0.1, 0.2`.
+fn noise_levels(records: &[RunRecord]) -> String {
+    let mut v: Vec<f64> = records.iter().map(|r| r.noise).collect();
+    v.sort_by(f64::total_cmp);
+    v.dedup();
+    v.iter().map(f64::to_string).collect::<Vec<_>>().join(", ")
+}
+
+/// The number of distinct seeds of `records`.
+fn seed_count(records: &[RunRecord]) -> usize {
+    records
+        .iter()
+        .map(|r| r.seed)
+        .collect::<BTreeSet<_>>()
+        .len()
+}
+
+/// The tables of every interior scheme: `treatments-<interior>` (regular particles), then,
+/// with noisy runs, `treatments-noisy-<interior>` (every paired comparison) and
+/// `treatments-noisy-<interior>-summary` (the one shown); none when the regular study has no
+/// runs. `natural` gives the layout each treatment declares natural (the registry's
 /// [`bcbench_harness::Registry::natural_layout`]).
 pub fn tables(
     regular: &[RunRecord],
@@ -257,24 +258,29 @@ pub fn tables(
     natural: &dyn Fn(&str) -> Layout,
 ) -> Vec<Table> {
     let finest_n = regular.iter().filter_map(|r| r.n).max().unwrap_or(0);
-    let (noisy_n, grids) = (node_counts(noisy), node_counts(regular));
+    let grids = node_counts(regular);
     let natural_list = ordered(regular.iter().map(treatment))
         .iter()
         .map(|b| format!("`{b}` {}", natural(registered(b)).as_str()))
         .collect::<Vec<_>>()
         .join(", ");
-    interiors(regular)
-        .iter()
-        .map(|interior| {
-            let rows = rows(interior, regular, noisy, natural);
-            let text = |f: fn(&Row) -> String| rows.iter().map(f).collect::<Vec<_>>();
-            let float = |f: fn(&Row) -> Option<f64>| rows.iter().map(f).collect::<Vec<_>>();
-            let count = |f: fn(&Row) -> Option<u64>| rows.iter().map(f).collect::<Vec<_>>();
+    let mut out = Vec::new();
+    for interior in interiors(regular) {
+        let rows = rows(&interior, regular, natural);
+        let text = |f: fn(&Row) -> String| rows.iter().map(f).collect::<Vec<_>>();
+        let float = |f: &dyn Fn(&Row) -> Option<f64>| rows.iter().map(f).collect::<Vec<_>>();
+        let count = |f: fn(&Row) -> Option<u64>| rows.iter().map(f).collect::<Vec<_>>();
+        let interval = |r: &Row| {
+            r.order
+                .filter(|f| f.grids >= MIN_ORDER_GRIDS)
+                .and_then(|f| f.interval)
+        };
+        out.push(
             Table::new(
                 &format!("treatments-{interior}"),
                 &format!(
-                    "Which wall treatment? Every treatment with the `{interior}` interior scheme, \
-                     ranked per shape by the fluid L2 error"
+                    "Which wall treatment? Every treatment with the `{interior}` interior \
+                     scheme, ranked per shape by the fluid L2 error"
                 ),
             )
             .text("shape", text(|r| r.shape.clone()))
@@ -284,53 +290,59 @@ pub fn tables(
                 "natural layout",
                 text(|r| if r.natural { "yes" } else { "" }.to_string()),
             )
-            .float(&format!("L2 n={finest_n}"), float(|r| r.l2))
+            .float(&format!("L2 n={finest_n}"), float(&|r| r.l2))
             .float(
                 &format!("boundary L2 n={finest_n}"),
-                float(|r| r.boundary_l2),
+                float(&|r| r.boundary_l2),
             )
-            .float("order L2", float(|r| r.order))
-            .float(&format!("setup+solve s n={finest_n}"), float(|r| r.cost))
-            .float("noisy median L2", float(|r| r.noisy_median))
-            .count("noisy failed", count(|r| Some(r.noisy_failed)))
-            .count("seeds beating lrbp", count(|r| r.wins))
-            .count("seeds paired", count(|r| r.seeds))
-            .float("Wilcoxon p vs lrbp", float(|r| r.p_value))
+            .float("order L2", float(&|r| r.order.map(|f| f.order)))
+            .float("order 95% low", float(&|r| interval(r).map(|i| i.0)))
+            .float("order 95% high", float(&|r| interval(r).map(|i| i.1)))
+            .count("grids", count(|r| r.order.map(|f| f.grids as u64)))
+            .float(&format!("setup+solve s n={finest_n}"), float(&|r| r.cost))
             .text("note", text(|r| r.note.clone()))
             .note(&format!(
                 "regular particles, n = {grids}: L2 and boundary L2 are the relative errors \
-                 (Eqs. 29–30) at the finest grid, the order the least-squares slope of log L2 \
-                 against log dr over the grids, setup+solve the wall time of that run"
+                 (Eqs. 29–30) at the finest grid; the order is the least-squares slope of \
+                 log L2 against log dr over the grids that ran, with its 95% fit interval over \
+                 those grids (slope ± t(0.95, k − 2) × its standard error from the residuals \
+                 of k grids: it says how straight the points lie, not how the order varies \
+                 over seeds or offsets; shown from {MIN_ORDER_GRIDS} grids); setup+solve is \
+                 the wall time of the finest run, a single run: the repeated timings are the \
+                 timing table's"
             ))
             .note(&format!(
-                "noisy: 20 seeds of 0.1 dr noise at n = {noisy_n}; the median L2 over the seeds, \
-                 the seeds on which the treatment has a smaller L2 than lrbp on the same \
-                 particles, and the two-sided Wilcoxon signed-rank p-value of the paired errors \
-                 (exact for up to 25 pairs without ties)"
-            ))
-            .note(&format!(
-                "layout: the lattice of the run, vertex-centred (nodes on the walls, removed) or \
-                 cell-centred (walls half a spacing outside the outermost rows); `natural layout` \
-                 marks the one the treatment declares it was designed for ({natural_list}), and \
-                 the noisy columns pair each treatment with lrbp on the same layout"
+                "layout: the lattice of the run, vertex-centred (nodes on the walls, removed) \
+                 or cell-centred (walls half a spacing outside the outermost rows); `natural \
+                 layout` marks the one the treatment declares it was designed for \
+                 ({natural_list})"
             ))
             .note(
                 "the `exact` rows are the reference, what the interior scheme alone gives: \
                  lattice wall sites carrying the exact pressure (methods/exact), so that every \
                  fluid particle of a regular lattice sees its complete support and nothing is \
                  lost at the wall; it reads the exact solution and is not a usable treatment",
-            )
-        })
-        .collect()
+            ),
+        );
+        let noisy_rows = noisy::rows(&interior, noisy);
+        if !noisy_rows.is_empty() {
+            out.push(noisy::full_table(&interior, &noisy_rows, natural));
+            out.extend(noisy::summary_table(&interior, &noisy_rows, natural));
+        }
+    }
+    out
 }
 
-/// The part, given its tables (one per interior scheme, each a section with its chart) and
-/// its figure (`None`: not drawn).
+/// The part, given its tables ([`tables`] and [`timing::table`]: per interior scheme a
+/// section with its regular table and its chart and one with its perturbed-particle summary,
+/// then the timing section) and its figure (`None`: not drawn). It opens with the ranking in words
+/// ([`ranking::words`]).
 pub fn section(
     tables: &[Table],
     figure: Option<FigureLink>,
     regular: &[RunRecord],
     noisy: &[RunRecord],
+    natural: &dyn Fn(&str) -> Layout,
 ) -> Part {
     let mut out = Doc::new("treatments", "7. Which wall treatment?");
     if regular.is_empty() {
@@ -341,33 +353,45 @@ pub fn section(
         return out.finish();
     }
     let count = |runs: &[RunRecord], s: Status| runs.iter().filter(|r| r.status == s).count();
+    let shapes = ordered(regular.iter().map(|r| r.problem.as_str())).join(", ");
     let _ = writeln!(
         out,
         "Every registered boundary treatment with every interior scheme, on the same particles, \
-         solver and metrics: the Taylor–Green pressure (Section 3) with its exact Neumann data \
-         on the box, the triangle, the quarter disc and the conformance battery's pentagon. \
-         Regular particles: {} runs ({} ok, {} failed, {} declined); 20 perturbed layouts: {} \
-         runs ({} ok, {} failed, {} declined). A declined pair names the capability the \
-         treatment lacks; the known limitations are explained in the plugin READMEs. One \
-         section per interior scheme.\n",
+         solver and metrics, on the shapes {shapes} (their solutions and boundary data in \
+         `experiments/treatments.toml`). Regular particles at n = {}: {} runs ({} ok, {} \
+         failed, {} declined); perturbed particles ({} seeds at each noise radius {} dr and \
+         n = {}): {} runs ({} ok, {} failed, {} declined). A declined pair names the capability \
+         the treatment lacks; the known limitations are explained in the plugin READMEs. Two \
+         sections per interior scheme, regular then perturbed particles, and the timings.\n",
+        node_counts(regular),
         regular.len(),
         count(regular, Status::Ok),
         count(regular, Status::Failed),
         count(regular, Status::Skipped),
+        seed_count(noisy),
+        noise_levels(noisy),
+        node_counts(noisy),
         noisy.len(),
         count(noisy, Status::Ok),
         count(noisy, Status::Failed),
         count(noisy, Status::Skipped),
     );
+    out.push_str(&ranking::words(&ranking::standings(
+        regular, noisy, natural,
+    )));
     if let Some(f) = figure {
         out.figure(f);
     }
-    for (k, t) in tables.iter().enumerate() {
-        let interior = t.name.strip_prefix("treatments-").unwrap_or(&t.name);
-        out.section(&format!(
-            "7.{} With the `{interior}` interior scheme",
-            k + 1
-        ));
+    let mut k = 0;
+    for t in tables {
+        let Some(interior) = t.name.strip_prefix("treatments-") else {
+            continue;
+        };
+        if interior.starts_with("noisy-") {
+            continue;
+        }
+        k += 1;
+        out.section(&format!("7.{k} With the `{interior}` interior scheme"));
         out.table(t);
         let column = |prefix: &str| {
             (t.columns.iter().map(|c| c.0.as_str())).find(|name| name.starts_with(prefix))
@@ -385,6 +409,20 @@ pub fn section(
                 out.chart(c);
             }
         }
+        let summary = format!("treatments-noisy-{interior}-summary");
+        if let Some(s) = tables.iter().find(|t| t.name == summary) {
+            k += 1;
+            out.section(&format!(
+                "7.{k} Perturbed particles, `{interior}` interior scheme"
+            ));
+            out.table(s);
+        }
+    }
+    if let Some(t) = tables.iter().find(|t| t.name == timing::TABLE) {
+        k += 1;
+        out.section(&format!("7.{k} Timings"));
+        out.push_str(&timing::text(t));
+        out.table(t);
     }
     out.finish()
 }
@@ -409,12 +447,14 @@ mod tests {
             boundary: b.into(),
             interior: "mps".into(),
             problem: shape.into(),
+            shape: "rectangle(x0=0, y0=0, x1=1, y1=1)".into(),
+            bc: "neumann".into(),
             layout: "vertex-centred".into(),
             n: Some(n),
+            dr: Some(1.0 / (n - 1) as f64),
             seed,
             l2: Some(l2),
             boundary_l2: Some(2.0 * l2),
-            order_l2: Some(1.0),
             setup_s: Some(0.5),
             solve_s: Some(0.25),
             status: Status::Ok,
@@ -423,12 +463,13 @@ mod tests {
     }
 
     #[test]
-    fn rows_rank_by_l2_keep_declined_pairs_and_pair_seeds_with_lrbp() {
-        let mut regular = vec![
-            record("vpm", "box", 41, 0, 0.1),
-            record("lrbp", "box", 41, 0, 0.01),
-            record("vpm", "box", 21, 0, 0.2),
-        ];
+    fn rows_rank_by_l2_fit_orders_keep_declined_pairs_and_pair_seeds_with_lrbp() {
+        // vpm on four grids with L2 = 160 dr² exactly: order 2 with a zero-width interval.
+        let mut regular: Vec<RunRecord> = [11u64, 21, 31, 41]
+            .iter()
+            .map(|&n| record("vpm", "box", n, 0, 160.0 / ((n - 1) * (n - 1)) as f64))
+            .collect();
+        regular.push(record("lrbp", "box", 41, 0, 0.01));
         let mut declined = record("mirror", "box", 41, 0, 0.0);
         declined.status = Status::Skipped;
         declined.message = "concave corner".into();
@@ -441,23 +482,54 @@ mod tests {
                 ]
             })
             .collect();
-        let t = &tables(&regular, &noisy, &natural)[0];
-        assert_eq!(t.name, "treatments-mps");
+        let all = tables(&regular, &noisy, &natural);
+        let names: Vec<&str> = all.iter().map(|t| t.name.as_str()).collect();
+        assert_eq!(
+            names,
+            [
+                "treatments-mps",
+                "treatments-noisy-mps",
+                "treatments-noisy-mps-summary"
+            ]
+        );
+        let t = &all[0];
         assert_eq!(t.text_at("treatment", 0), Some("lrbp"));
         assert_eq!(t.text_at("treatment", 1), Some("vpm"));
         assert_eq!(t.text_at("treatment", 2), Some("mirror"));
-        assert_eq!(t.number("L2 n=41", 1), Some(0.1));
+        assert!((t.number("L2 n=41", 1).unwrap() - 0.1).abs() < 1e-15);
         assert_eq!(t.number("setup+solve s n=41", 1), Some(0.75));
-        assert_eq!(t.number("noisy median L2", 1), Some(0.375));
-        assert_eq!(t.number("seeds beating lrbp", 1), Some(0.0));
-        assert_eq!(t.number("seeds paired", 1), Some(5.0));
-        // 5 pairs, all of one sign, no ties: the exact two-sided p-value is 2/2⁵.
-        assert_eq!(t.number("Wilcoxon p vs lrbp", 1), Some(0.0625));
-        assert_eq!(t.number("Wilcoxon p vs lrbp", 0), None);
+        assert!((t.number("order L2", 1).unwrap() - 2.0).abs() < 1e-12);
+        let (lo, hi) = (t.number("order 95% low", 1), t.number("order 95% high", 1));
+        assert!(hi.unwrap() - lo.unwrap() < 1e-10, "{lo:?} {hi:?}");
+        assert_eq!(t.number("grids", 1), Some(4.0));
+        // One grid: no order, no interval.
+        assert_eq!(t.number("order L2", 0), None);
         assert_eq!(t.number("L2 n=41", 2), None);
         assert_eq!(t.text_at("note", 2), Some("skipped: concave corner"));
-        let part = section(std::slice::from_ref(t), None, &regular, &noisy);
+        let full = &all[1];
+        assert_eq!(full.text_at("treatment", 1), Some("vpm"));
+        assert_eq!(full.number("pairs", 1), Some(5.0));
+        assert_eq!(full.number("seeds beating lrbp", 1), Some(0.0));
+        assert_eq!(full.number("median ratio vs lrbp", 1), Some(2.0));
+        assert_eq!(full.number("median L2", 1), Some(0.375));
+        // 5 pairs of one sign: p = 2/2⁵, alone in its family, so not below 0.05: a tie.
+        assert_eq!(full.number("Holm p", 1), Some(0.0625));
+        assert_eq!(full.text_at("verdict", 1), Some("tie"));
+        assert_eq!(full.number("Holm p", 0), None);
+        let summary = &all[2];
+        assert_eq!(summary.text_at("verdicts", 1), Some("="));
+        assert_eq!(
+            summary.text_at("median ratio vs lrbp [95% CI]", 1),
+            Some("2.000 [2.000, 2.000]")
+        );
+        let part = section(&all, None, &regular, &noisy, &natural);
         assert_eq!(part.title, "7. Which wall treatment?");
+        assert!(
+            part.intro
+                .iter()
+                .any(|b| matches!(b, Block::Text(x) if x.contains("Ranking, generated")))
+        );
+        assert_eq!(part.sections.len(), 2);
         assert_eq!(part.sections[0].title, "7.1 With the `mps` interior scheme");
         assert!(matches!(&part.sections[0].blocks[0], Block::Table(x) if x == t));
         let Some(Block::Chart(c)) = part.sections[0].blocks.get(1) else {
@@ -468,7 +540,12 @@ mod tests {
             c.series[0].points[0].case,
             "shape box, treatment lrbp, layout vertex-centred"
         );
-        let empty = section(&[], None, &[], &[]);
+        assert_eq!(
+            part.sections[1].title,
+            "7.2 Perturbed particles, `mps` interior scheme"
+        );
+        assert!(matches!(&part.sections[1].blocks[0], Block::Table(x) if x == summary));
+        let empty = section(&[], None, &[], &[], &natural);
         assert!(matches!(&empty.intro[0], Block::Text(t) if t.contains("Not run")));
     }
 
@@ -493,7 +570,8 @@ mod tests {
                 ]
             })
             .collect();
-        let t = &tables(&regular, &noisy, &natural)[0];
+        let all = tables(&regular, &noisy, &natural);
+        let t = &all[0];
         let row = |k: usize| {
             (
                 t.text_at("treatment", k).unwrap(),
@@ -504,8 +582,21 @@ mod tests {
         assert_eq!(row(0), ("lrbp", "vertex-centred", "yes"));
         assert_eq!(row(1), ("mirror", "cell-centred", "yes"));
         assert_eq!(row(2), ("mirror", "vertex-centred", ""));
-        assert_eq!(t.number("seeds paired", 1), None);
-        assert_eq!(t.number("seeds paired", 2), Some(5.0));
         assert!(t.notes.iter().any(|n| n.contains("`mirror` cell-centred")));
+        let full = &all[1];
+        let find = |layout: &str| {
+            (0..3)
+                .find(|&k| {
+                    full.text_at("treatment", k) == Some("mirror")
+                        && full.text_at("layout", k) == Some(layout)
+                })
+                .unwrap()
+        };
+        assert_eq!(full.number("pairs", find("vertex-centred")), Some(5.0));
+        assert_eq!(full.number("pairs", find("cell-centred")), None);
+        assert_eq!(
+            full.text_at("natural layout", find("cell-centred")),
+            Some("yes")
+        );
     }
 }
