@@ -101,6 +101,8 @@ impl Battery {
                             ..particles
                         },
                         seed: 0,
+                        repeats: 1,
+                        repeat: 0,
                         method: Arc::clone(method),
                     })
                     .collect();
