@@ -27,6 +27,12 @@ pub fn curved(shape: &str) -> Option<bool> {
     match shape.split('(').next().unwrap_or_default().trim() {
         "disc" | "sector" => Some(true),
         "rectangle" | "triangle" | "polygon" => Some(false),
+        // A drawn shape has arcs when its `arcs` count is not zero.
+        "random" => shape
+            .split("arcs=")
+            .nth(1)
+            .and_then(|rest| rest.trim_end_matches(')').trim().parse::<usize>().ok())
+            .map(|arcs| arcs > 0),
         _ => None,
     }
 }
@@ -306,11 +312,15 @@ mod tests {
 
     #[test]
     fn every_shape_kind_is_classified_and_data_kinds_are_read() {
-        for kind in ShapeSpec::KINDS {
+        for kind in ShapeSpec::KINDS.iter().filter(|k| **k != "random") {
             assert!(curved(&format!("{kind}(…)")).is_some(), "{kind}");
         }
         assert_eq!(curved("sector(centre=(0, 0), radius=1)"), Some(true));
         assert_eq!(curved("polygon((0, 0), (1, 0), (0, 1))"), Some(false));
+        let drawn =
+            |arcs| format!("random(seed=7, vertices=7, min_angle=30, min_gap=0.5, arcs={arcs})");
+        assert_eq!(curved(&drawn(2)), Some(true));
+        assert_eq!(curved(&drawn(0)), Some(false));
         assert_eq!(data("neumann"), "Neumann data");
         assert_eq!(data("edge 0: dirichlet; edge 1: neumann"), "mixed data");
         assert_eq!(data("dirichlet"), "Dirichlet data");
