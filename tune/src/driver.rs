@@ -25,7 +25,16 @@ pub const SEARCH: &str = "seeded Latin hypercube of 10 points over the grid of e
 fn range_text(r: &SearchRange) -> String {
     match r {
         SearchRange::Real { lo, hi, step } => format!("[{lo}, {hi}] step {step}"),
-        SearchRange::Choice(c) => format!("one of {c:?}"),
+        SearchRange::Choice(c) => c.iter().map(param_text).collect::<Vec<_>>().join(" or "),
+    }
+}
+
+/// A candidate value as the logs and the stored ranges write it (a name unquoted).
+fn param_text(v: &bcbench_core::ParamValue) -> String {
+    match v {
+        bcbench_core::ParamValue::Real(x) => x.to_string(),
+        bcbench_core::ParamValue::Bool(b) => b.to_string(),
+        bcbench_core::ParamValue::Name(n) => n.to_string(),
     }
 }
 
@@ -88,7 +97,8 @@ pub fn tune(
             .map(|t| defaults.get(t.name).cloned().unwrap_or_default())
             .collect();
         // The previous defaults: those stored before, when the code defaults are the values
-        // that tuning chose (a rerun); else the code defaults now.
+        // that tuning chose (a rerun); else the code defaults now. Either way their objective
+        // is measured with the code as it is now.
         let carried = previous_file
             .as_ref()
             .and_then(|f| f.treatment(name))
@@ -97,10 +107,14 @@ pub fn tune(
                     && t.params.iter().zip(&current).all(|(p, c)| p.value == *c)
             });
         let (previous, previous_objective) = match carried {
-            Some(t) => (
-                t.params.iter().map(|p| p.previous.clone()).collect(),
-                t.previous_objective,
-            ),
+            Some(t) => {
+                let previous: Vec<serde_json::Value> =
+                    t.params.iter().map(|p| p.previous.clone()).collect();
+                let params = stored_params(tuning.tuned, &previous);
+                let o = evaluate(registry, name, &cases, &params)?;
+                progress(&format!("{name}: previous defaults J = {:.4}", o.value));
+                (previous, o)
+            }
             None => {
                 let o = evaluate(registry, name, &cases, &toml::Table::new())?;
                 progress(&format!("{name}: defaults J = {:.4}", o.value));
@@ -114,14 +128,7 @@ pub fn tune(
             Ok::<_, TuneError>(o)
         })?;
         let value_text = |t: &bcbench_core::TunedParam, k: usize| {
-            t.range
-                .value(k)
-                .map(|v| match v {
-                    bcbench_core::ParamValue::Real(x) => x.to_string(),
-                    bcbench_core::ParamValue::Bool(b) => b.to_string(),
-                    bcbench_core::ParamValue::Name(n) => n.to_string(),
-                })
-                .unwrap_or_default()
+            t.range.value(k).map(|v| param_text(&v)).unwrap_or_default()
         };
         let mut log =
             String::from("evaluation,phase,objective,median_log10_l2,spread,solved,unsolved");
@@ -249,4 +256,28 @@ pub fn tune(
         }
     })?;
     Ok(file)
+}
+
+/// The boundary parameters of `values` (stored JSON values, in the order of `tuned`), as a
+/// manifest would write them; a value of no TOML type (null, array, object) is left out.
+fn stored_params(tuned: &[bcbench_core::TunedParam], values: &[serde_json::Value]) -> toml::Table {
+    let mut t = toml::Table::new();
+    for (p, v) in tuned.iter().zip(values) {
+        let value = match v {
+            serde_json::Value::Bool(b) => toml::Value::Boolean(*b),
+            serde_json::Value::Number(x) => match x.as_i64() {
+                Some(i) if !matches!(p.range, bcbench_core::SearchRange::Real { .. }) => {
+                    toml::Value::Integer(i)
+                }
+                _ => match x.as_f64() {
+                    Some(f) => toml::Value::Float(f),
+                    None => continue,
+                },
+            },
+            serde_json::Value::String(s) => toml::Value::String(s.clone()),
+            _ => continue,
+        };
+        t.insert(p.name.to_string(), value);
+    }
+    t
 }

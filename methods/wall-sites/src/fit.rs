@@ -116,16 +116,19 @@ pub fn shepard(cells: &CellList, x: Vec2, radius: f64, near: &mut Vec<usize>) ->
 
 /// The tuning declaration of `min_image`, shared by the treatments that mirror across the
 /// wall (`ghost`, `mdbc`): the sources mirror across the wall and say nothing of sites on or
-/// next to it.
+/// next to it. The range starts at one spacing: below it a site and its interpolation point
+/// share most of the MLS support, and the first search (range from half a spacing) chose
+/// 0.65, at which ghost's end-to-end Neumann convergence test loses its first order.
 pub const MIN_IMAGE_TUNED: TunedParam = TunedParam {
     name: "min_image",
     range: SearchRange::Real {
-        lo: 0.5,
+        lo: 1.0,
         hi: 1.5,
         step: 0.05,
     },
-    why: "the source mirrors across the wall and says nothing of sites on or next to it; half \
-          to one and a half spacings",
+    why: "the source mirrors across the wall and says nothing of sites on or next to it; one \
+          to one and a half spacings (below one, first-order Neumann convergence is lost: a \
+          first search from 0.5 chose 0.65, which fails the end-to-end convergence test)",
 };
 
 /// The fit parameters those treatments fix: `min_rcond` (a degeneracy guard) and `plane`
