@@ -124,6 +124,11 @@ pub fn build_report(
     html: bool,
     compare: Option<&bcbench_harness::Comparison>,
 ) -> Result<ReportFiles, ReportError> {
+    let tuned = crate::tuning::stored(reference)?;
+    let tuned_defaults = tuned
+        .as_ref()
+        .map(crate::tuning::changed_defaults)
+        .unwrap_or_default();
     let reference = Reference::load(reference)?;
     let studies = Studies::load(results)?;
     let tables = report_tables(&studies, &reference);
@@ -162,6 +167,7 @@ pub fn build_report(
         figures: &figures,
         paper_dir: paper,
         code_version,
+        tuned: &tuned_defaults,
     })?;
     // The part of our own studies comes last, so the paper's sections stay as they were.
     let mut beyond_doc = Doc::new("beyond", BEYOND_TITLE);
@@ -171,6 +177,11 @@ pub fn build_report(
     table_files.extend(beyond.tables);
     figures.extend(beyond.figures);
     let mut parts = vec![claims.part, treatments];
+    if let Some(file) = &tuned {
+        let (part, table) = crate::tuning::part(file);
+        table_files.push(table.write(&table_dir)?);
+        parts.push(part);
+    }
     if !beyond_part.is_empty() {
         parts.push(beyond_part);
     }
@@ -232,6 +243,17 @@ pub fn reproduce(
     if !options.profile.is_full() {
         writeln!(out, "{}", options.profile.describe())?;
     }
+    // The defaults in use are the tuned ones and the training set is held out, or nothing
+    // runs.
+    let tuned = crate::tuning::check(&options.reference, registry, &manifests)?;
+    writeln!(
+        out,
+        "defaults checked against {}/tuning/{} ({} treatments; {} manifests held out from its training set)",
+        options.reference.display(),
+        bcbench_tune::TUNED_FILE,
+        tuned.treatments.len(),
+        manifests.len()
+    )?;
     // An existing tag stops the run before any case.
     let tags = options.results.join(bcbench_harness::TAGS_DIR);
     let mut stage = (options.tag.as_ref())

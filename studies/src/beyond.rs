@@ -199,7 +199,10 @@ pub fn build(
              treatment that declines a shape has one row, with its reason.\n\n\
              Held out: the offsets are 4 from each of the offset seeds 2 to 6 \
              (`experiments/placement.toml`), none of which tuning saw; seed 1, on which \
-             LRBP's added rules were first designed, is not among them.\n\n",
+             LRBP's added rules were first designed, is not among them. Every treatment runs \
+             at its defaults, `LRBP (paper)` at the paper's construction, which is not tuned; \
+             the page \"What tuned each default\" says which defaults are the tuning's choice \
+             and which are not adopted, and why.\n\n",
         );
         text.table(&t);
         text.push_str(&placement_findings(&stats));

@@ -122,3 +122,46 @@ fn every_tuning_declaration_covers_its_params_and_its_ranges_are_valid() {
         );
     }
 }
+
+#[test]
+fn reproduce_checks_the_defaults_against_the_stored_tuning_and_the_not_adopted_list() {
+    let registry = bcbench::registry().unwrap();
+    let judged: Vec<Manifest> = manifests(&root().join("experiments"))
+        .iter()
+        .map(|p| Manifest::load(p, &registry).unwrap())
+        .collect();
+    // The repository as it stands passes: adopted treatments at their tuned values, the
+    // others at their stored previous defaults.
+    let file = bcbench::tuning::check(&root().join("reference"), &registry, &judged)
+        .unwrap_or_else(|e| panic!("{e}"));
+    let changed = bcbench::tuning::changed_defaults(&file);
+    assert!(
+        changed
+            .iter()
+            .all(|c| bcbench::tuning::not_adopted(&c.treatment).is_none()),
+        "{changed:?}"
+    );
+    // Held to the tuned values everywhere, every not-adopted treatment whose tuned values
+    // differ is named; held to the previous ones everywhere, every adopted change is.
+    let all_tuned = bcbench_tune::check_defaults(&registry, &file)
+        .unwrap_err()
+        .to_string();
+    for t in &file.treatments {
+        let differs = t.params.iter().any(|p| p.value != p.previous);
+        if differs && bcbench::tuning::not_adopted(&t.name).is_some() {
+            assert!(all_tuned.contains(&format!("`{}`.", t.name)), "{all_tuned}");
+        }
+    }
+    let all_previous = bcbench_tune::check_defaults_except(&registry, &file, &|_| true);
+    if changed.is_empty() {
+        all_previous.unwrap();
+    } else {
+        let msg = all_previous.unwrap_err().to_string();
+        for c in &changed {
+            assert!(
+                msg.contains(&format!("`{}`.{}", c.treatment, c.param)),
+                "{msg}"
+            );
+        }
+    }
+}

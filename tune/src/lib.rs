@@ -24,7 +24,7 @@ pub use protocol::{Objective, objective};
 pub use search::{Evaluation, Outcome, search};
 pub use stored::{
     ParamOutcome, ProtocolInfo, TRAINING_MANIFEST, TUNED_FILE, TUNING_DIR, TrainingInfo,
-    TreatmentOutcome, TunedFile, check_defaults, check_hashes,
+    TreatmentOutcome, TunedFile, check_defaults, check_defaults_except, check_hashes,
 };
 
 mod driver;

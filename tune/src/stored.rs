@@ -143,6 +143,16 @@ impl TunedFile {
 /// stored in `file`, that every treatment declaring a tuning was tuned, and that nothing
 /// stored is unknown: one error listing every mismatch.
 pub fn check_defaults(registry: &Registry, file: &TunedFile) -> Result<(), TuneError> {
+    check_defaults_except(registry, file, &|_| false)
+}
+
+/// [`check_defaults`], except that a treatment for which `held` is true (its tuned values
+/// are not adopted) must have the stored *previous* defaults instead of the tuned values.
+pub fn check_defaults_except(
+    registry: &Registry,
+    file: &TunedFile,
+    held: &dyn Fn(&str) -> bool,
+) -> Result<(), TuneError> {
     let mut problems: Vec<String> = Vec::new();
     for (_, info) in registry
         .plugins()
@@ -151,7 +161,7 @@ pub fn check_defaults(registry: &Registry, file: &TunedFile) -> Result<(), TuneE
     {
         if registry.boundary_tuning(info.name).is_some() && file.treatment(info.name).is_none() {
             problems.push(format!(
-                "`{}` declares a tuning but was not tuned",
+                "`{}` declares a tuning but was not tuned (run `just tune`)",
                 info.name
             ));
         }
@@ -164,12 +174,21 @@ pub fn check_defaults(registry: &Registry, file: &TunedFile) -> Result<(), TuneE
                 continue;
             }
         };
+        let held = held(&t.name);
         for p in &t.params {
+            let (want, what) = if held {
+                (
+                    &p.previous,
+                    "its tuned values are not adopted and the stored previous default",
+                )
+            } else {
+                (&p.value, "the tuning chose")
+            };
             match built.params.get(&p.name) {
-                Some(v) if *v == p.value => {}
+                Some(v) if v == want => {}
                 Some(v) => problems.push(format!(
-                    "`{}`.{}: the default is {v}, the tuning chose {}",
-                    t.name, p.name, p.value
+                    "`{}`.{}: the default is {v}, {what} is {want}",
+                    t.name, p.name
                 )),
                 None => problems.push(format!("`{}` has no parameter `{}`", t.name, p.name)),
             }

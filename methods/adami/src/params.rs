@@ -9,9 +9,10 @@ use bcbench_core::{Error, SearchRange, TunedParam, Tuning, check_param};
 #[serde(deny_unknown_fields, default)]
 pub struct AdamiParams {
     /// Radius of the Wendland C2 kernel that averages the fluid pressures onto a dummy, in
-    /// units of `r_e`. Default 1.1 (2.31 dr at the paper's `r_e = 2.1 dr`): a dummy is kept
-    /// only if a fluid particle lies within `r_e` of it, so any radius above `r_e` gives a
-    /// positive kernel sum; each dummy's error is the second-order remainder of the
+    /// units of `r_e`. Default 1.05 (2.2 dr at the paper's `r_e = 2.1 dr`), the tuning
+    /// protocol's choice (`reference/tuning/tuned.json`) at the low end of its range: a dummy
+    /// is kept only if a fluid particle lies within `r_e` of it, so any radius above `r_e`
+    /// gives a positive kernel sum; each dummy's error is the second-order remainder of the
     /// extrapolation averaged over the kernel, which grows with the radius squared, so the
     /// smallest radius safely above `r_e` is the most accurate (see the README). Must lie in
     /// (1, 3]: at 1 or below a dummy could have no fluid particle in its kernel.
@@ -36,7 +37,7 @@ pub const TUNING: Tuning = Tuning {
 
 impl Default for AdamiParams {
     fn default() -> Self {
-        Self { support: 1.1 }
+        Self { support: 1.05 }
     }
 }
 

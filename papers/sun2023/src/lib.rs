@@ -15,8 +15,8 @@
 
 pub use figures::{LayoutStudy, draw_figures};
 pub use report::{
-    ERROR_TOLERANCE, Inputs, ORDER_TOLERANCE, PAPER_EXPERIMENTS, Paper, Studies, render,
-    report_tables,
+    ERROR_TOLERANCE, Inputs, ORDER_TOLERANCE, PAPER_EXPERIMENTS, Paper, Studies, TunedDefault,
+    render, report_tables, tuned_labels,
 };
 pub use tables::{
     ClaimError, PAPER_METHODS, PaperLevels, PaperMethod, Reference, ReferenceError, Statement,

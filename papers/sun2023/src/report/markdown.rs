@@ -31,6 +31,55 @@ pub struct Inputs<'a> {
     pub paper_dir: &'a Path,
     /// The code version of the binary writing the report.
     pub code_version: &'a str,
+    /// Every parameter default the tuning protocol changed (empty when no tuning is stored):
+    /// the runs made at all of a treatment's changed values are flagged.
+    pub tuned: &'a [TunedDefault],
+}
+
+/// One parameter default that the tuning protocol changed (`reference/tuning/tuned.json`).
+#[derive(Debug, Clone, PartialEq)]
+pub struct TunedDefault {
+    /// The boundary treatment.
+    pub treatment: String,
+    /// The parameter key.
+    pub param: String,
+    /// The default before the tuning.
+    pub previous: serde_json::Value,
+    /// The tuned value, the default now.
+    pub value: serde_json::Value,
+}
+
+/// The labels of `runs` made with every changed default of their treatment at its tuned
+/// value (read from the run's resolved parameters), each with the changes, as
+/// `(label, "param previous → value, …")`; a run that overrides one of them is not flagged.
+pub fn tuned_labels(runs: &[LoggedRun], tuned: &[TunedDefault]) -> Vec<(String, String)> {
+    let mut out: Vec<(String, String)> = Vec::new();
+    for (r, _) in runs {
+        if out.iter().any(|(l, _)| *l == r.label) {
+            continue;
+        }
+        let changed: Vec<&TunedDefault> =
+            tuned.iter().filter(|t| t.treatment == r.boundary).collect();
+        if changed.is_empty() {
+            continue;
+        }
+        let Ok(serde_json::Value::Object(params)) =
+            serde_json::from_str::<serde_json::Value>(&r.boundary_params)
+        else {
+            continue;
+        };
+        if changed
+            .iter()
+            .all(|t| params.get(&t.param) == Some(&t.value))
+        {
+            let what: Vec<String> = changed
+                .iter()
+                .map(|t| format!("`{}` {} → {}", t.param, t.previous, t.value))
+                .collect();
+            out.push((r.label.clone(), what.join(", ")));
+        }
+    }
+    out
 }
 
 /// The paper's blocks of the report: what the index shows (the provenance, the summary and
@@ -379,6 +428,19 @@ pub fn render(inputs: &Inputs<'_>) -> Result<Paper, ReferenceError> {
     out.push_str(
         "The paper's Table 1 next to ours, order by order (the paper's LS column is LS-LRBP):\n\n",
     );
+    let flagged = tuned_labels(&s.convergence, inputs.tuned);
+    if !flagged.is_empty() {
+        out.push_str(
+            "**Tuned defaults.** These rows run at defaults the tuning protocol changed \
+             (`reference/tuning/tuned.json`, `just tune`; the page on tuning says how), so their \
+             numbers are not those the pre-tuning defaults gave; the other rows, \
+             `LRBP (paper)` among them, are untouched by the tuning:\n\n",
+        );
+        for (label, what) in &flagged {
+            let _ = writeln!(out, "- {label}: {what}");
+        }
+        out.push('\n');
+    }
     results(
         &mut out,
         inputs,
@@ -541,5 +603,65 @@ mod tests {
         let mut r = reference.clone();
         r.summary.get_mut("global").unwrap().remove("mps_lrbp_l2");
         assert_eq!(failing_claim(&r), ("global".into(), "mps_lrbp_l2".into()));
+    }
+
+    #[test]
+    fn tuned_labels_flag_the_runs_at_every_changed_default_and_not_an_override() {
+        let run = |label: &str, boundary: &str, params: &str| -> LoggedRun {
+            (
+                RunRecord {
+                    label: label.into(),
+                    boundary: boundary.into(),
+                    boundary_params: params.into(),
+                    ..RunRecord::default()
+                },
+                None,
+            )
+        };
+        let tuned = [
+            TunedDefault {
+                treatment: "vpm".into(),
+                param: "dummy_rule".into(),
+                previous: serde_json::json!("wall"),
+                value: serde_json::json!("fluid"),
+            },
+            TunedDefault {
+                treatment: "vpm".into(),
+                param: "dummy_depth".into(),
+                previous: serde_json::json!(1.0),
+                value: serde_json::json!(1.15),
+            },
+        ];
+        let runs = [
+            run(
+                "A",
+                "vpm",
+                r#"{"dummy_rule": "fluid", "dummy_depth": 1.15, "wall_depth": 0.5}"#,
+            ),
+            run(
+                "A",
+                "vpm",
+                r#"{"dummy_rule": "fluid", "dummy_depth": 1.15, "wall_depth": 0.5}"#,
+            ),
+            run("B", "vpm", r#"{"dummy_rule": "wall", "dummy_depth": 1.15}"#),
+            run(
+                "C",
+                "lrbp",
+                r#"{"dummy_rule": "fluid", "dummy_depth": 1.15}"#,
+            ),
+            run("D", "vpm", "not json"),
+        ];
+        let flagged = tuned_labels(&runs, &tuned);
+        assert_eq!(flagged.len(), 1, "{flagged:?}");
+        assert_eq!(flagged[0].0, "A");
+        assert!(
+            flagged[0].1.contains("`dummy_rule` \"wall\" → \"fluid\""),
+            "{flagged:?}"
+        );
+        assert!(
+            flagged[0].1.contains("`dummy_depth` 1.0 → 1.15"),
+            "{flagged:?}"
+        );
+        assert!(tuned_labels(&runs, &[]).is_empty());
     }
 }

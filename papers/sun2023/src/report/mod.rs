@@ -27,7 +27,7 @@ mod seeds;
 mod shapes;
 
 pub use findings::{ERROR_TOLERANCE, ORDER_TOLERANCE};
-pub use markdown::{Inputs, Paper, render};
+pub use markdown::{Inputs, Paper, TunedDefault, render, tuned_labels};
 
 /// The experiments of the paper, in its order: Section 3.1, 3.2, 3.3.
 pub const PAPER_EXPERIMENTS: [&str; 3] = ["convergence", "irregular", "shapes"];
