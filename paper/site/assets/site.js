@@ -127,6 +127,16 @@
     return { data: data, cases: all };
   }
 
+  // The range of a log x axis: the data (or a drag's selection) padded by 5 % of its span in
+  // log space. uPlot passes a drag's x selection through the scale's range function, and its
+  // default for log axes widens every range to whole decades, which undoes a zoom inside one
+  // decade.
+  function logRange(u, min, max) {
+    if (!(min > 0) || !(max > 0)) return uPlot.rangeLog(min > 0 ? min : 1, max > 0 ? max : 10, 10, true);
+    var a = Math.log10(min), b = Math.log10(max), pad = Math.max((b - a) * 0.05, 0.02);
+    return [Math.pow(10, a - pad), Math.pow(10, b + pad)];
+  }
+
   function drawChart(fig) {
     var chart = JSON.parse(fig.querySelector(".chart-data").textContent);
     var host = fig.querySelector(".chart-host");
@@ -153,7 +163,7 @@
       width: Math.min(900, Math.max(320, host.clientWidth || 800)),
       height: 420,
       scales: {
-        x: { time: false, distr: chart.x.log ? 3 : 1 },
+        x: chart.x.log ? { time: false, distr: 3, range: logRange } : { time: false, distr: 1 },
         y: { distr: chart.y.log ? 3 : 1 },
       },
       axes: [
