@@ -263,16 +263,12 @@ pub fn tune(
 fn stored_params(tuned: &[bcbench_core::TunedParam], values: &[serde_json::Value]) -> toml::Table {
     let mut t = toml::Table::new();
     for (p, v) in tuned.iter().zip(values) {
+        // Every searched value is a real, a switch or a name (`ParamValue`): a number is a real.
         let value = match v {
             serde_json::Value::Bool(b) => toml::Value::Boolean(*b),
-            serde_json::Value::Number(x) => match x.as_i64() {
-                Some(i) if !matches!(p.range, bcbench_core::SearchRange::Real { .. }) => {
-                    toml::Value::Integer(i)
-                }
-                _ => match x.as_f64() {
-                    Some(f) => toml::Value::Float(f),
-                    None => continue,
-                },
+            serde_json::Value::Number(x) => match x.as_f64() {
+                Some(f) => toml::Value::Float(f),
+                None => continue,
             },
             serde_json::Value::String(s) => toml::Value::String(s.clone()),
             _ => continue,

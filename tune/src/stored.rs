@@ -179,15 +179,15 @@ pub fn check_defaults_except(
             let (want, what) = if held {
                 (
                     &p.previous,
-                    "its tuned values are not adopted and the stored previous default",
+                    "its tuned values are not adopted, so it must be the stored previous default",
                 )
             } else {
-                (&p.value, "the tuning chose")
+                (&p.value, "it must be the tuned value")
             };
             match built.params.get(&p.name) {
                 Some(v) if v == want => {}
                 Some(v) => problems.push(format!(
-                    "`{}`.{}: the default is {v}, {what} is {want}",
+                    "`{}`.{}: the default is {v}; {what}, {want}",
                     t.name, p.name
                 )),
                 None => problems.push(format!("`{}` has no parameter `{}`", t.name, p.name)),
