@@ -1,6 +1,6 @@
 //! Tuning parameters of the fixed ghost particles.
 
-use bcbench_core::{Error, SearchRange, TunedParam, Tuning};
+use bcbench_core::{Error, Tuning};
 use bcbench_wall_sites::Plane;
 use bcbench_wall_sites::fit::check_fit_params;
 
@@ -38,16 +38,10 @@ pub struct FixedGhostParams {
 /// degeneracy guard, not an accuracy knob.
 pub const TUNING: Tuning = Tuning {
     tuned: &[
-        TunedParam {
-            name: "support",
-            range: SearchRange::Real {
-                lo: 0.9,
-                hi: 2.0,
-                step: 0.05,
-            },
-            why: "Marrone et al. 2011 (Sect. 3) interpolate the ghost value by MLS over a kernel \
-                  whose radius is the user's choice; from just under r_e to about twice it",
-        },
+        bcbench_wall_sites::fit::support_tuned(
+            "Marrone et al. 2011 (Sect. 3) interpolate the ghost value by MLS over a kernel \
+             whose radius is the user's choice; from just under r_e to about twice it",
+        ),
         bcbench_wall_sites::fit::MIN_IMAGE_TUNED,
     ],
     fixed: &bcbench_wall_sites::fit::FIT_FIXED,

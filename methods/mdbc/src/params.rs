@@ -1,6 +1,6 @@
 //! Tuning parameters of the modified dynamic boundary condition.
 
-use bcbench_core::{Error, SearchRange, TunedParam, Tuning};
+use bcbench_core::{Error, Tuning};
 use bcbench_wall_sites::Plane;
 use bcbench_wall_sites::fit::check_fit_params;
 
@@ -39,17 +39,11 @@ pub struct MdbcParams {
 /// degeneracy guard, not an accuracy knob.
 pub const TUNING: Tuning = Tuning {
     tuned: &[
-        TunedParam {
-            name: "support",
-            range: SearchRange::Real {
-                lo: 0.9,
-                hi: 2.0,
-                step: 0.05,
-            },
-            why: "English et al. 2022 (Sect. 2.2) interpolate at the ghost node over the kernel \
-                  of the SPH scheme, whose radius is the user's choice; from just under r_e \
-                  to about twice it",
-        },
+        bcbench_wall_sites::fit::support_tuned(
+            "English et al. 2022 (Sect. 2.2) interpolate at the ghost node over the kernel \
+             of the SPH scheme, whose radius is the user's choice; from just under r_e \
+             to about twice it",
+        ),
         bcbench_wall_sites::fit::MIN_IMAGE_TUNED,
     ],
     fixed: &bcbench_wall_sites::fit::FIT_FIXED,

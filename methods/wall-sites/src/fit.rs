@@ -114,6 +114,21 @@ pub fn shepard(cells: &CellList, x: Vec2, radius: f64, near: &mut Vec<usize>) ->
     (sum > 0.0).then(|| Weights::shepard(kernel.into_iter(), sum))
 }
 
+/// The tuning declaration of `support`, shared by the treatments that fit across the wall
+/// (`ghost`, `mdbc`), whose sources interpolate over a kernel of the user's radius: from just
+/// under `r_e` to about twice it, in steps of 0.05 `r_e`; `why` cites the treatment's source.
+pub const fn support_tuned(why: &'static str) -> TunedParam {
+    TunedParam {
+        name: "support",
+        range: SearchRange::Real {
+            lo: 0.9,
+            hi: 2.0,
+            step: 0.05,
+        },
+        why,
+    }
+}
+
 /// The tuning declaration of `min_image`, shared by the treatments that mirror across the
 /// wall (`ghost`, `mdbc`): the sources mirror across the wall and say nothing of sites on or
 /// next to it. The range starts at one spacing: below it a site and its interpolation point
