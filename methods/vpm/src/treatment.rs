@@ -103,26 +103,40 @@ impl BoundaryTreatment for Vpm {
         // Equidistant sources (a dummy beyond a 45° wall has two wall particles) are
         // averaged: breaking the tie to one side would copy a tangentially shifted value and
         // bias the wall flux by O(1).
+        let wall_pos: Vec<Vec2> = walls.iter().map(|w| w.position).collect();
+        let wall_radius = depth + 2.0 * dr;
+        let from_wall = |d: &Site, k: usize| {
+            let delta = (d.position - walls[k].position).dot(&wall_normal[k]);
+            (NodeRef::Extra(k), wall_flux[k], delta)
+        };
+        let mut dummies_from_walls = 0;
         disc.ghosts = match self.params.dummy_rule {
             DummyRule::Wall => {
-                let wall_pos: Vec<Vec2> = walls.iter().map(|w| w.position).collect();
-                dummy_ghosts(&dummies, &wall_pos, depth + 2.0 * dr, dr, |d, k| {
-                    let delta = (d.position - walls[k].position).dot(&wall_normal[k]);
-                    (NodeRef::Extra(k), wall_flux[k], delta)
-                })
+                let dummies: Vec<&Site> = dummies.iter().collect();
+                dummy_ghosts(&dummies, &wall_pos, wall_radius, dr, from_wall).0
             }
             DummyRule::Fluid => {
                 // The normal and the datum at the dummy's own foot on Γ; q = 0 on Dirichlet.
                 let positions = &particles.positions;
-                dummy_ghosts(&dummies, positions, depth + 3.0 * dr, dr, |d, k| {
-                    let foot = domain.nearest(d.position);
-                    let q = match problem.condition(foot.piece) {
-                        ConditionKind::Neumann => problem.flux(foot.point, foot.normal),
-                        ConditionKind::Dirichlet => 0.0,
-                    };
-                    let delta = (d.position - positions[k]).dot(&foot.normal);
-                    (NodeRef::Fluid(k), q, delta)
-                })
+                let all: Vec<&Site> = dummies.iter().collect();
+                let (mut ghosts, orphans) =
+                    dummy_ghosts(&all, positions, depth + 3.0 * dr, dr, |d, k| {
+                        let foot = domain.nearest(d.position);
+                        let q = match problem.condition(foot.piece) {
+                            ConditionKind::Neumann => problem.flux(foot.point, foot.normal),
+                            ConditionKind::Dirichlet => 0.0,
+                        };
+                        let delta = (d.position - positions[k]).dot(&foot.normal);
+                        (NodeRef::Fluid(k), q, delta)
+                    });
+                // A dummy with no fluid particle within reach (near the tip of an acute
+                // wedge, where the fluid ends many spacings from the wall) copies its
+                // nearest wall particle, Koshizuka and Oka's rule: without it the wall
+                // particles at the tip lose their neighbours.
+                let (from_walls, _) = dummy_ghosts(&orphans, &wall_pos, wall_radius, dr, from_wall);
+                dummies_from_walls = from_walls.len();
+                ghosts.extend(from_walls);
+                ghosts
             }
         };
         let on_boundary = walls
@@ -133,6 +147,7 @@ impl BoundaryTreatment for Vpm {
             ("wall_particles".into(), walls.len() as f64),
             ("wall_particles_on_boundary".into(), on_boundary as f64),
             ("dummy_particles".into(), disc.ghosts.len() as f64),
+            ("dummies_from_walls".into(), dummies_from_walls as f64),
         ];
         Ok(disc)
     }
@@ -140,21 +155,23 @@ impl BoundaryTreatment for Vpm {
 
 /// One ghost per dummy that has a source within `radius`: the average over its nearest
 /// sources `k` (within 1e-9 dr of the nearest) of `p(node) + q δ`, where
-/// `(node, q, δ) = copy(dummy, k)`.
-fn dummy_ghosts(
-    dummies: &[Site],
+/// `(node, q, δ) = copy(dummy, k)`; and the dummies that have none, in order.
+fn dummy_ghosts<'a>(
+    dummies: &[&'a Site],
     sources: &[Vec2],
     radius: f64,
     dr: f64,
     copy: impl Fn(&Site, usize) -> (NodeRef, f64, f64),
-) -> Vec<Ghost> {
+) -> (Vec<Ghost>, Vec<&'a Site>) {
     let cells = CellList::new(sources, dr);
     let mut near = Vec::new();
     let mut tied = Vec::new();
     let mut ghosts = Vec::new();
-    for d in dummies {
+    let mut orphans = Vec::new();
+    for &d in dummies {
         nearest(&cells, d.position, radius, 1e-9 * dr, &mut near, &mut tied);
         if tied.is_empty() {
+            orphans.push(d);
             continue;
         }
         let share = 1.0 / tied.len() as f64;
@@ -170,7 +187,7 @@ fn dummy_ghosts(
             value,
         });
     }
-    ghosts
+    (ghosts, orphans)
 }
 
 /// Writes into `out` the points of `cells` nearest to `x`, within `tol` of the smallest
