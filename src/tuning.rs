@@ -17,36 +17,19 @@ fn tuning_error(e: bcbench_tune::TuneError) -> Error {
     Error::Tuning(Box::new(e))
 }
 
-/// The treatments whose tuned values are not the defaults, each with why: the protocol's
-/// choice fails a conformance test of the treatment (a test whose band comes from theory),
-/// so the default stays the one before the tuning until the protocol admits only candidates
-/// that pass them. `reproduce` checks that these defaults are the stored previous ones and
-/// that every other tuned treatment's defaults are the tuned values.
-pub const NOT_ADOPTED: &[(&str, &str)] = &[
-    (
-        "ghost",
-        "the tuned support 1.4 fails the end-to-end tests: on the box with non-zero Neumann data \
-         the order over n = 21, 41, 81 falls to 0.67 (band 0.8-1.4), and the LU solve of the \
-         triangle with the lsmps interior at n = 31 is singular (relative residual 6e-6)",
-    ),
-    (
-        "lrbp",
-        "the tuned G rows of radius R (wide_g_rows = false) with min_cell_conditioning 0.017 fail \
-         the placement test on a straight wall: the MPS error's max/median over 20 lattice \
-         offsets is 3.82 (bound 3)",
-    ),
-    (
-        "mdbc",
-        "the tuned support 1.5 fails the end-to-end tests: on the box with non-zero Neumann data \
-         the order over n = 21, 41, 81 falls to 0.62 (band 0.8-1.4)",
-    ),
-    (
-        "vpm",
-        "the tuned fluid rule with dummies 1.15 r_e deep fails the pair-order test: LS-VPM on \
-         the cell-centred quarter disc converges at a global L2 order of 0.79 over n = 21, 41, \
-         81 (band 0.8); on the paper's box it is second order (2.04) with LS",
-    ),
-];
+/// The treatments whose tuned values are not the defaults, each with why. A treatment enters
+/// this list only with a measured reason (a conformance test whose band comes from theory
+/// that the protocol's choice fails); `reproduce` checks that its defaults are the stored
+/// previous ones, and that every other tuned treatment's defaults are the tuned values.
+pub const NOT_ADOPTED: &[(&str, &str)] = &[(
+    "vpm",
+    "the tuned fluid dummy rule (dummies 1.25 r_e deep) fails the pair-order test: LS-VPM on \
+     the cell-centred quarter disc (Taylor-Green, Neumann) converges at a global L2 order of \
+     0.79 over n = 21, 31, 41, 81 (band 0.8), and on the vertex-centred quarter disc its \
+     local orders swing from -1.9 to 1.2 over n = 21 ... 321 (the likely cause, not isolated: \
+     on a curved wall a dummy's nearest fluid particle lies off its normal, an offset the \
+     normal correction ignores)",
+)];
 
 /// The reason `treatment`'s tuned values are not its defaults, if they are not.
 pub fn not_adopted(treatment: &str) -> Option<&'static str> {

@@ -143,13 +143,22 @@ fn reproduce_checks_the_defaults_against_the_stored_tuning_and_the_not_adopted_l
     );
     // Held to the tuned values everywhere, every not-adopted treatment whose tuned values
     // differ is named; held to the previous ones everywhere, every adopted change is.
-    let all_tuned = bcbench_tune::check_defaults(&registry, &file)
-        .unwrap_err()
-        .to_string();
-    for t in &file.treatments {
-        let differs = t.params.iter().any(|p| p.value != p.previous);
-        if differs && bcbench::tuning::not_adopted(&t.name).is_some() {
-            assert!(all_tuned.contains(&format!("`{}`.", t.name)), "{all_tuned}");
+    let held_back: Vec<&str> = file
+        .treatments
+        .iter()
+        .filter(|t| {
+            t.params.iter().any(|p| p.value != p.previous)
+                && bcbench::tuning::not_adopted(&t.name).is_some()
+        })
+        .map(|t| t.name.as_str())
+        .collect();
+    let all_tuned = bcbench_tune::check_defaults(&registry, &file);
+    if held_back.is_empty() {
+        all_tuned.unwrap_or_else(|e| panic!("{e}"));
+    } else {
+        let msg = all_tuned.unwrap_err().to_string();
+        for name in &held_back {
+            assert!(msg.contains(&format!("`{name}`.")), "{msg}");
         }
     }
     let all_previous = bcbench_tune::check_defaults_except(&registry, &file, &|_| true);

@@ -20,7 +20,8 @@ use crate::training::{candidate_params, evaluate, ranges, training_cases};
 pub const SEARCH: &str = "seeded Latin hypercube of 10 points over the grid of every tuned \
      parameter (SplitMix64, seed 2183), then coordinate refinement from its best point (real \
      ranges: +-step grid points, step from a quarter of the range halved after a round \
-     without improvement; choices: every other value), 20 evaluations at most";
+     without improvement; choices: every other value), 20 evaluations at most; the best \
+     point replaces the previous defaults only if its objective is strictly lower";
 
 fn range_text(r: &SearchRange) -> String {
     match r {
@@ -192,6 +193,10 @@ pub fn tune(
             .ok_or_else(|| TuneError::Training {
                 message: format!("`{name}`: the search made no evaluation"),
             })?;
+        // The search's best replaces the previous defaults only if it is strictly better on
+        // the training set: the protocol never returns values that the previous defaults
+        // beat (the search itself never sees them).
+        let keep_previous = previous_objective.value <= best.objective.value;
         let chosen = candidate_params(tuning.tuned, &best.point);
         let params = tuning
             .tuned
@@ -199,14 +204,23 @@ pub fn tune(
             .zip(previous)
             .map(|(t, previous)| ParamOutcome {
                 name: t.name.to_string(),
-                value: chosen
-                    .get(t.name)
-                    .and_then(|v| serde_json::to_value(v).ok())
-                    .unwrap_or_default(),
+                value: if keep_previous {
+                    previous.clone()
+                } else {
+                    chosen
+                        .get(t.name)
+                        .and_then(|v| serde_json::to_value(v).ok())
+                        .unwrap_or_default()
+                },
                 previous,
                 range: range_text(&t.range),
             })
             .collect();
+        let objective = if keep_previous {
+            previous_objective
+        } else {
+            best.objective
+        };
         treatments.push(TreatmentOutcome {
             name: name.clone(),
             interiors: manifest
@@ -217,7 +231,7 @@ pub fn tune(
                 .collect(),
             cases: cases.len(),
             evaluations: outcome.evaluations.len(),
-            objective: best.objective,
+            objective,
             previous_objective,
             params,
             fixed: tuning

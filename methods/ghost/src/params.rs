@@ -9,9 +9,10 @@ use bcbench_wall_sites::fit::check_fit_params;
 #[serde(deny_unknown_fields, default)]
 pub struct FixedGhostParams {
     /// Radius of the Wendland C2 kernel of the MLS interpolation, in units of `r_e`. Default
-    /// 1.5 (3.15 dr at the paper's `r_e = 2.1 dr`): the interpolation point of a corner ghost
-    /// then still has fluid particles on two rows in each direction, enough for a well
-    /// conditioned linear fit. Must lie in (0.5, 3].
+    /// 1.45 (3.05 dr at the paper's `r_e = 2.1 dr`), chosen by the tuning protocol
+    /// (`reference/tuning/`): the interpolation point of a corner ghost then still has fluid
+    /// particles on two rows in each direction, enough for a well conditioned linear fit.
+    /// Must lie in (0.5, 3].
     pub support: f64,
     /// A fit whose moment matrix has a reciprocal condition number below this is refused
     /// (`Unsupported`, naming the point). Default 1e-10: the paper's shapes stay above 1e-3,
@@ -50,7 +51,7 @@ pub const TUNING: Tuning = Tuning {
 impl Default for FixedGhostParams {
     fn default() -> Self {
         Self {
-            support: 1.25,
+            support: 1.45,
             min_rcond: 1e-10,
             plane: Plane::Auto,
             min_image: 1.0,

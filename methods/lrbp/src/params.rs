@@ -32,16 +32,18 @@ pub struct LrbpParams {
     /// Radius `R_G` of the balance of a Neumann G row, centred at its anchor on the wall, in
     /// units of `h`; where another piece of the wall is nearer the anchor the radius shrinks
     /// to that distance, but not below `R` (an anchor on a vertex keeps `R`), and it never
-    /// exceeds `g_radius`. Default 1: the
-    /// G row's O(h) truncation on a straight wall is `K(c)·h`, `c` the distance of its cell's
+    /// exceeds `g_radius`. Used only with `wide_g_rows`. Default 1.3, the tuning protocol's
+    /// (`reference/tuning/`), which chose `wide_g_rows = false` and so leaves it unused; the
+    /// rule was designed at 1: the G row's O(h) truncation on a straight wall is `K(c)·h`, `c` the distance of its cell's
     /// centre from the wall in units of `h`, and the spread of `K` over the cell offsets that
     /// `d_inner` allows, which makes the error depend on where the wall cuts the lattice,
     /// falls from 3.45 at `R_G = R` to 1.95 at `R_G = 1` (0.75 at `4/π`, which costs accuracy
     /// on coarse grids near corners). See the crate README.
     pub g_radius: f64,
     /// Whether Neumann G rows balance over the wider half disc of `g_radius` (with its rule
-    /// near other pieces). Default true; false gives every G row the D rows' radius `R`, as
-    /// the paper's Fig. 1d draws it (the sector of the same disc), and `g_radius` is unused.
+    /// near other pieces). Default false, the tuning protocol's choice: every G row has the D
+    /// rows' radius `R`, as the paper's Fig. 1d draws it (the sector of the same disc), and
+    /// `g_radius` is unused.
     pub wide_g_rows: bool,
     /// Whether a node inside Ω closer than `d_inner · h` to the wall and closer than `h` to a
     /// reflex (concave) vertex is a D node (its own cut-disc balance) instead of a G node.
@@ -58,10 +60,11 @@ pub struct LrbpParams {
     /// Rows that share one Q2 cell (a D node's balance and the G rows written on its cell)
     /// whose block on their own nodes has a ratio of smallest to largest singular value below
     /// this are replaced by their least-squares combination with the Neumann collocations at
-    /// the G anchors. Default 0.007: next to an acute vertex between Neumann walls the ratio
+    /// the G anchors. Default 0.012, the tuning protocol's (designed at 0.007): next to an acute vertex between Neumann walls the ratio
     /// passes through 0 as the lattice moves; the corner cell of a cell-centred box, where
-    /// the square rows are the better ones, sits at 0.0096; no cell of the paper's box,
-    /// triangle or quarter disc goes below 0.039. 0 turns the combination off.
+    /// the square rows are the better ones, sits at 0.0096 (combined at the default); no
+    /// cell of the paper's box, triangle or quarter disc goes below 0.039. 0 turns the
+    /// combination off.
     pub min_cell_conditioning: f64,
     /// Gauss–Legendre points per piece of every line integral (Eq. 7): circle arcs, wall
     /// segments and wall arcs. Default 8: exact for polynomials of degree 15 along a segment
@@ -172,12 +175,12 @@ impl Default for LrbpParams {
             band_margin: 0.5,
             d_inner: 0.5,
             radius: (2.0f64 / 3.0).sqrt(),
-            g_radius: 1.0,
-            wide_g_rows: true,
+            g_radius: 1.3,
+            wide_g_rows: false,
             reflex_d_nodes: true,
             g_cell_offset: 0.42,
             anchor_gap: 0.5,
-            min_cell_conditioning: 0.007,
+            min_cell_conditioning: 0.012,
             line_points: 8,
             max_arc_span: std::f64::consts::FRAC_PI_4,
             radial_points: 4,

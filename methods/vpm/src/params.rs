@@ -7,12 +7,13 @@ use bcbench_core::{Error, ParamValue, SearchRange, TunedParam, Tuning, check_par
 #[serde(deny_unknown_fields, default)]
 pub struct VpmParams {
     /// Lattice sites that carry no fluid particle and lie no further than
-    /// `wall_depth · dr` outside Γ are wall particles. Default 0.5: on the paper's box the
-    /// wall particles are exactly the lattice nodes on the walls; on a slanted or curved wall
-    /// they form the usual lattice staircase.
+    /// `wall_depth · dr` outside Γ are wall particles. Default 0.5 (also the tuning protocol's value):
+    /// on the paper's box the wall particles are exactly the lattice nodes on the walls; on a
+    /// slanted or curved wall they form the usual lattice staircase. With the default
+    /// clearance 0.5, at least 0.5 leaves every straight wall a row of wall particles.
     pub wall_depth: f64,
-    /// Depth of the dummy region outside the wall, in units of `r_e`. Default 1: every
-    /// fluid or wall particle's support is full.
+    /// Depth of the dummy region outside the wall, in units of `r_e`. Default 1: every fluid or
+    /// wall particle's support is full (the tuning protocol's 1.25 is not adopted).
     pub dummy_depth: f64,
     /// Whose pressure a dummy particle copies. Default [`DummyRule::Wall`].
     pub dummy_rule: DummyRule,
@@ -22,10 +23,11 @@ pub struct VpmParams {
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum DummyRule {
-    /// The nearest wall particle (Koshizuka and Oka; our default).
+    /// The nearest wall particle (Koshizuka and Oka; the default).
     #[default]
     Wall,
-    /// The nearest fluid particle (Sun et al. 2023, Introduction).
+    /// The nearest fluid particle (Sun et al. 2023, Introduction; the tuning protocol's
+    /// choice, not adopted: see the crate README).
     Fluid,
 }
 
@@ -51,12 +53,15 @@ pub const TUNING: Tuning = Tuning {
         TunedParam {
             name: "wall_depth",
             range: SearchRange::Real {
-                lo: 0.25,
+                lo: 0.5,
                 hi: 0.75,
                 step: 0.05,
             },
             why: "the sources place wall particles on the wall of a box; off the lattice the \
-                  depth of the staircase is open",
+                  depth of the staircase is open, but below 1 - clearance (0.5 at the default \
+                  clearance) a straight wall can have no wall particle at all, and its \
+                  Dirichlet datum is lost (a first search from 0.25 chose 0.4, singular on the \
+                  cell-centred Dirichlet box)",
         },
     ],
     fixed: &[],

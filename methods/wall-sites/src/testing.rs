@@ -105,8 +105,10 @@ pub fn linear() -> Arc<Quadratic> {
 /// scheme of the study (each exact for linear fields on the filled lattice) on the paper's
 /// three shapes under Neumann data (wall probes included), and on the box and the quarter disc
 /// under Dirichlet data, with no Shepard fallback (diagnostic `shepard_fallbacks`). At the
-/// triangle's 45° vertices the Dirichlet mirror points of four wall nodes leave Ω and take the
-/// Shepard value: there it asserts exactly four fallbacks.
+/// triangle's 45° vertices the Dirichlet mirror points of four wall nodes leave Ω, where the
+/// fit may be too one-sided and take the Shepard value: there it asserts at most those four
+/// fallbacks (at n = 21 all four fall back with a kernel radius of 1.25 r_e, none with
+/// 1.45 r_e), and exactness to round-off when none does.
 ///
 /// # Panics
 /// If any of these fails, naming the shape, the condition and the scheme.
@@ -122,9 +124,17 @@ pub fn assert_linear_fields_reproduced<B: BoundaryPlugin>(study: &WallStudy<B>) 
                 let fallbacks = disc
                     .diagnostics
                     .iter()
-                    .find(|(k, _)| k == "shepard_fallbacks");
-                assert_eq!(fallbacks.map(|d| d.1), Some(4.0));
-                continue;
+                    .find(|(k, _)| k == "shepard_fallbacks")
+                    .map(|d| d.1)
+                    .expect("the treatment reports its Shepard fallbacks");
+                assert!(
+                    (0.0..=4.0).contains(&fallbacks),
+                    "triangle Dirichlet: {fallbacks} Shepard fallbacks, at most the 4 wall \
+                     nodes whose mirror points leave the triangle may fall back"
+                );
+                if fallbacks > 0.0 {
+                    continue;
+                }
             }
             for (scheme, out) in study.run_each(&case) {
                 assert_eq!(

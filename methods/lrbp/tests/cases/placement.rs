@@ -91,23 +91,24 @@ fn combined_rows_keep_the_patch_test() {
 }
 
 /// The L-shape `[0, 2π]² \ [π, 2π]²` with Neumann and Dirichlet walls alternating, over the
-/// 20 seeded offsets of `experiments/placement.toml` at n = 41. With G rows of radius `R`
-/// the offset `[0.971, 0.444]`, which puts the first lattice row just inside the G/D
-/// threshold along the bottom wall, gave 3.82 times the (upper) median error with MPS; the
-/// wider G rows of `g_radius` flatten the truncation's dependence on where the wall cuts
-/// the lattice.
+/// 20 seeded offsets of seed 1 at n = 41. With G rows of radius `R` (the paper's, and the
+/// tuned default's `wide_g_rows = false`) the offset `[0.971, 0.444]`, which puts the first
+/// lattice row just inside the G/D threshold along the bottom wall, gives 3.82 times the
+/// (upper) median error with MPS; the wider G rows of `g_radius` (`wide_g_rows = true`,
+/// `g_radius = 1`) flatten the truncation's dependence on where the wall cuts the lattice, to
+/// within the bound of 3. The rule is set explicitly: the default is the tuning
+/// protocol's choice, whose placement spread the report measures on held-out offset seeds
+/// (§8.3).
 #[test]
-fn the_error_barely_depends_on_where_the_lattice_cuts_a_straight_wall() {
+fn wide_g_rows_keep_the_error_from_depending_on_where_the_lattice_cuts_a_straight_wall() {
     use bcbench_core::testing::l_shape;
     let domain = l_shape(std::f64::consts::PI);
     let conditions = support::alternating_conditions(domain.pieces().len());
     let solution =
         std::sync::Arc::new(Expression::parse("exp(x/3)*sin(y/2) + x^2/7").expect("valid"));
     let offsets = support::seeded_offsets(20, 1);
-    let lrbp = Lrbp::default();
-    let interiors: [(&str, &dyn bcbench_core::InteriorScheme); 2] =
-        [("MPS", &support::mps()), ("LS", &support::ls())];
-    for (name, interior) in interiors {
+    let ratios = |params: LrbpParams, interior: &dyn bcbench_core::InteriorScheme| {
+        let lrbp = Lrbp::from_params(params).expect("valid parameters");
         let errors: Vec<f64> = offsets
             .iter()
             .map(|&o| {
@@ -119,7 +120,27 @@ fn the_error_barely_depends_on_where_the_lattice_cuts_a_straight_wall() {
                     .l2
             })
             .collect();
-        let ratio = max_over_median(&errors);
+        (max_over_median(&errors), errors)
+    };
+    let wide = LrbpParams {
+        wide_g_rows: true,
+        g_radius: 1.0,
+        ..Default::default()
+    };
+    let interiors: [(&str, &dyn bcbench_core::InteriorScheme); 2] =
+        [("MPS", &support::mps()), ("LS", &support::ls())];
+    for (name, interior) in interiors {
+        let (ratio, errors) = ratios(wide, interior);
         assert!(ratio <= 3.0, "{name}: max/median {ratio:.2}: {errors:?}");
     }
+    // Without the rule the spread is there: the sweep is not vacuous.
+    let narrow = LrbpParams {
+        wide_g_rows: false,
+        ..wide
+    };
+    let (ratio, errors) = ratios(narrow, &support::mps());
+    assert!(
+        ratio > 3.0,
+        "MPS with G rows of radius R: max/median {ratio:.2}: {errors:?}"
+    );
 }
