@@ -32,12 +32,17 @@
 //! its weights on the actual neighbourhood (fluid particles and images), and the pairing is
 //! declined when the first moment is not zero to round-off, relative to
 //! `Σ_j |w_j| |x_j − x_c|`. A scheme that reproduces linear fields on any neighbourhood (least
-//! squares, LSMPS) passes; a new interior plugin is judged the same way. With perturbed
+//! squares, LSMPS) passes; a new interior plugin is judged the same way. Where the scheme
+//! cannot build a stencil at all on the support of a particle within `r_e` of the wall (least
+//! squares needs five points within `r_e`, and near the tip of an oblique wedge the images
+//! leave some supports with four), the pairing is declined with the scheme's reason: the
+//! assembly would fail on the same support. With perturbed
 //! particles the fluid itself is off the lattice and the interior scheme's own inconsistency
 //! is the subject of the study, so this test is then not made.
 //!
 //! Cost: O(N_wall) for the first test (a cell list of the images per piece); for the second,
-//! one stencil evaluation per particle next to an off-lattice image, plus cell lists of the
+//! one nearest-piece query per particle (O(N · pieces)) and one stencil evaluation per
+//! particle within `r_e` of the wall or next to an off-lattice image, plus cell lists of the
 //! particles and images, O(N). The second rebuilds a fluid cell list that the assembly builds
 //! again: a plugin sees no neighbour structure of the core's.
 
@@ -122,16 +127,22 @@ fn on_lattice(setup: &Setup<'_>, x: Vec2) -> bool {
 
 /// The relative first moment of the interior stencil at `centre` over `neighbours`, or `None`
 /// when the stencil has no weights there (the assembly reports that case itself).
-fn relative_moment(setup: &Setup<'_>, centre: Vec2, neighbours: &[Vec2]) -> Option<f64> {
+/// The interior stencil's relative first moment at `centre` on `neighbours`: `Ok(None)` when
+/// its weights have no scale, `Err` with the scheme's reason when it cannot build one there.
+fn relative_moment(
+    setup: &Setup<'_>,
+    centre: Vec2,
+    neighbours: &[Vec2],
+) -> Result<Option<f64>, Error> {
     let mut w = Vec::new();
-    setup.interior.laplacian(centre, neighbours, &mut w).ok()?;
+    setup.interior.laplacian(centre, neighbours, &mut w)?;
     let (mut m, mut scale) = (Vec2::zeros(), 0.0);
     for (wj, xj) in w.iter().zip(neighbours) {
         let d = xj - centre;
         m += *wj * d;
         scale += wj.abs() * d.norm();
     }
-    (scale > 0.0).then(|| m.norm() / scale)
+    Ok((scale > 0.0).then(|| m.norm() / scale))
 }
 
 /// The second test: the interior stencil is first-order consistent on every support that
@@ -157,9 +168,11 @@ fn consistent_off_lattice(
     let off_cells = CellList::new(&off, re);
     let (mut near, mut hood) = (Vec::new(), Vec::new());
     let mut worst: Option<(f64, Vec2)> = None;
+    let domain = &setup.problem.domain;
     for &x in fluid {
         off_cells.within(x, re, &mut near);
-        if near.is_empty() {
+        let next_to_off = !near.is_empty();
+        if !next_to_off && domain.nearest(x).distance >= re {
             continue;
         }
         hood.clear();
@@ -167,7 +180,18 @@ fn consistent_off_lattice(
         hood.extend(near.iter().map(|&j| fluid[j]).filter(|&y| y != x));
         ghost_cells.within(x, re, &mut near);
         hood.extend(near.iter().map(|&j| ghost_positions[j]));
-        if let Some(m) = relative_moment(setup, x, &hood)
+        let moment = relative_moment(setup, x, &hood).map_err(|e| Error::Unsupported {
+            treatment: treatment.into(),
+            message: format!(
+                "{} of its images lie off the lattice (across a curved or oblique wall), and \
+                 the interior scheme cannot build its stencil on the support of ({:.6}, {:.6}), \
+                 fluid particles and images together: {e}",
+                off.len(),
+                x.x,
+                x.y
+            ),
+        })?;
+        if let Some(m) = moment.filter(|_| next_to_off)
             && worst.is_none_or(|(w, _)| m > w)
         {
             worst = Some((m, x));

@@ -76,3 +76,25 @@ fn a_first_row_deeper_than_half_the_support_is_declined() {
         assert_solved(&case(paper_box()).offset([0.5, 0.5]), interior);
     }
 }
+
+/// The corner study's 45° wedge (bisector along the lattice diagonal, so both walls are
+/// oblique and every image lies off the lattice) at dr = 2π/16 and the lattice offset
+/// (0.633, 0.130): the images leave a support near the tip with four points within `r_e`,
+/// fewer than least squares needs. The pairing is declined with the scheme's reason, before
+/// the assembly would fail on the same support.
+#[test]
+fn ls_is_declined_where_the_images_leave_a_support_too_few_points() {
+    use std::f64::consts::{FRAC_PI_4, TAU};
+    let half = 22.5f64.to_radians();
+    let leg = |a: f64| (TAU * a.cos(), TAU * a.sin());
+    let wedge =
+        bcbench_core::testing::polygon(&[(0.0, 0.0), leg(FRAC_PI_4 - half), leg(FRAC_PI_4 + half)]);
+    let case = Case::new(
+        wedge,
+        Arc::new(bcbench_core::Expression::parse("exp(x/3)*sin(y/2) + x^2/7").unwrap()),
+        &[Neumann],
+    )
+    .spacing(TAU / 16.0)
+    .offset([0.6329460844724781, 0.13018955575838242]);
+    assert_declined(&case, &ls(), "cannot build its stencil");
+}
