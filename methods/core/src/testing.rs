@@ -23,7 +23,7 @@
 //!   [`check_quadratic_exactness`] and [`check_taylor_refusals`] for least-squares Laplacians;
 //! - for property tests, [`proptest_config`] and the strategy [`exactness_cases`].
 
-use std::f64::consts::{FRAC_PI_2, PI, TAU};
+use std::f64::consts::{FRAC_PI_2, FRAC_PI_4, PI, TAU};
 use std::ops::RangeInclusive;
 use std::sync::Arc;
 
@@ -194,6 +194,18 @@ pub fn l_shape(a: f64) -> Domain {
 pub fn polygon(vertices: &[(f64, f64)]) -> Domain {
     let v: Vec<Vec2> = vertices.iter().map(|&(x, y)| Vec2::new(x, y)).collect();
     shapes::polygon(&v).unwrap_or_else(|e| panic!("invalid test polygon {vertices:?}: {e}"))
+}
+
+/// The isosceles triangle with its `degrees` corner at the origin, legs 2π long and its
+/// bisector along the lattice diagonal (the corner study's and the conformance battery's
+/// acute wedges): both walls are oblique to the lattice unless `degrees` is 90.
+///
+/// # Panics
+/// When `degrees` is not in (0, 180).
+pub fn diagonal_wedge(degrees: f64) -> Domain {
+    let half = 0.5 * degrees.to_radians();
+    let leg = |a: f64| (TAU * a.cos(), TAU * a.sin());
+    polygon(&[(0.0, 0.0), leg(FRAC_PI_4 - half), leg(FRAC_PI_4 + half)])
 }
 
 /// How fine the lattice is.

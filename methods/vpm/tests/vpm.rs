@@ -171,11 +171,7 @@ fn mps_vpm_converges_at_first_order_on_the_triangle_with_neumann_data() {
 /// battery's sharp-geometry bound (a finite error below the solution's size).
 #[test]
 fn fluid_rule_dummies_without_a_fluid_source_copy_a_wall_particle() {
-    use std::f64::consts::FRAC_PI_4;
-    let half = 5f64.to_radians();
-    let leg = |a: f64| (TAU * a.cos(), TAU * a.sin());
-    let wedge =
-        bcbench_core::testing::polygon(&[(0.0, 0.0), leg(FRAC_PI_4 - half), leg(FRAC_PI_4 + half)]);
+    let wedge = bcbench_core::testing::diagonal_wedge(10.0);
     let case = Case::new(
         wedge,
         expression("exp(x/3)*sin(y/2) + x^2/7"),

@@ -84,11 +84,8 @@ fn a_first_row_deeper_than_half_the_support_is_declined() {
 /// the assembly would fail on the same support.
 #[test]
 fn ls_is_declined_where_the_images_leave_a_support_too_few_points() {
-    use std::f64::consts::{FRAC_PI_4, TAU};
-    let half = 22.5f64.to_radians();
-    let leg = |a: f64| (TAU * a.cos(), TAU * a.sin());
-    let wedge =
-        bcbench_core::testing::polygon(&[(0.0, 0.0), leg(FRAC_PI_4 - half), leg(FRAC_PI_4 + half)]);
+    use std::f64::consts::TAU;
+    let wedge = bcbench_core::testing::diagonal_wedge(45.0);
     let case = Case::new(
         wedge,
         Arc::new(bcbench_core::Expression::parse("exp(x/3)*sin(y/2) + x^2/7").unwrap()),
