@@ -731,6 +731,54 @@ fn placement_findings(stats: &[Placement]) -> String {
          every grid and an order of the median of at least {PLACEMENT_ORDER}, every run \
          solved.\n"
     );
+    out.push_str(&placement_in_words(stats));
+    out
+}
+
+/// The done-when's verdict in words, per LRBP label: on how many problems it holds, and
+/// where it does not, with the worst ratio and its grid, or the order.
+fn placement_in_words(stats: &[Placement]) -> String {
+    let mut labels: Vec<&str> = Vec::new();
+    for s in stats.iter().filter(|s| s.boundary == "lrbp") {
+        if !labels.contains(&s.label.as_str()) {
+            labels.push(&s.label);
+        }
+    }
+    let mut out = String::new();
+    for label in labels {
+        let mine: Vec<&Placement> = stats.iter().filter(|s| s.label == label).collect();
+        let mut misses = Vec::new();
+        for s in &mine {
+            let solved: Vec<_> = s.grids.iter().filter(|g| g.4 > 0).collect();
+            let worst = solved
+                .iter()
+                .max_by(|a, b| (a.3 / a.2).total_cmp(&(b.3 / b.2)))
+                .map(|g| (g.3 / g.2, g.0));
+            let complete = s.grids.iter().all(|g| g.4 == g.5);
+            let mut why = Vec::new();
+            if let Some((r, n)) = worst
+                && r > PLACEMENT_RATIO
+            {
+                why.push(format!("max/median {} at n = {n}", fmt_f(r)));
+            }
+            if s.order.is_nan() || s.order < PLACEMENT_ORDER {
+                why.push(format!("order {}", fmt_f(s.order)));
+            }
+            if !complete {
+                why.push("not every run solved".to_string());
+            }
+            if !why.is_empty() {
+                misses.push(format!("{} ({})", s.problem, why.join(", ")));
+            }
+        }
+        let met = mine.len() - misses.len();
+        let _ = write!(out, "{label} meets it on {met} of {} problems", mine.len());
+        if misses.is_empty() {
+            out.push_str(".\n\n");
+        } else {
+            let _ = write!(out, "; not on {}.\n\n", misses.join("; "));
+        }
+    }
     out
 }
 

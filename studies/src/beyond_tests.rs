@@ -107,3 +107,38 @@ fn the_sph_community_runs_meet_the_floor_on_their_natural_layout() {
     assert!(near(t.number("L2 exact floor", 1), 2e-3));
     assert!(near(t.number("L2 / floor", 1), 3.0));
 }
+
+#[test]
+fn the_placement_verdict_names_every_problem_where_lrbp_misses_it() {
+    // Second-order medians on two problems; on the L-shape one offset of n = 41 is 5 times
+    // the median (the bound is 3).
+    let mut runs = Vec::new();
+    for (n, scale) in [(21u64, 4.0), (41, 1.0)] {
+        for k in 0..5 {
+            let spread = 1.0 + 0.01 * k as f64;
+            runs.push(record(
+                "MPS-LRBP",
+                "lrbp",
+                "pentagon",
+                n,
+                Some(1e-3 * scale * spread),
+            ));
+            let l = if n == 41 && k == 4 { 5.0 } else { spread };
+            runs.push(record(
+                "MPS-LRBP",
+                "lrbp",
+                "l-shape",
+                n,
+                Some(1e-3 * scale * l),
+            ));
+        }
+    }
+    let (_, stats) = placement_table(&runs);
+    let words = placement_in_words(&stats);
+    assert!(
+        words.contains("MPS-LRBP meets it on 1 of 2 problems; not on l-shape (max/median"),
+        "{words}"
+    );
+    assert!(words.contains("at n = 41)"), "{words}");
+    assert!(!words.contains("not on pentagon"), "{words}");
+}
