@@ -124,7 +124,7 @@ fn run_small(m: &Manifest) {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig { cases: 256, failure_persistence: None, ..ProptestConfig::default() })]
+    #![proptest_config(bcbench_core::testing::proptest_cases(0xf022_0126, 256))]
 
     #[test]
     fn random_manifests_never_panic(text in manifest()) {
@@ -144,7 +144,7 @@ proptest! {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig { cases: 24, failure_persistence: None, ..ProptestConfig::default() })]
+    #![proptest_config(bcbench_core::testing::proptest_cases(0xf022_0146, 24))]
 
     #[test]
     fn random_polygons_run_to_a_record(

@@ -96,6 +96,7 @@ mod tests {
     use proptest::prelude::*;
 
     proptest! {
+        #![proptest_config(crate::testing::proptest_config(0x0c_e115))]
         #[test]
         fn matches_brute_force(pts in prop::collection::vec((-5.0..5.0f64, -5.0..5.0f64), 1..200),
                                q in (-6.0..6.0f64, -6.0..6.0f64), r in 0.05..3.0f64) {

@@ -857,8 +857,14 @@ pub fn lattice_where(ctx: &SchemeContext, keep: impl Fn(Vec2) -> bool) -> Vec<Ve
 /// The configuration of the plugins' property tests: 256 cases drawn from the fixed seed
 /// `seed` (so a run is reproducible), and no failure files written into the source tree.
 pub fn proptest_config(seed: u64) -> ProptestConfig {
+    proptest_cases(seed, 256)
+}
+
+/// [`proptest_config`] with `cases` cases instead of 256 (for properties whose cases are
+/// expensive).
+pub fn proptest_cases(seed: u64, cases: u32) -> ProptestConfig {
     ProptestConfig {
-        cases: 256,
+        cases,
         rng_seed: RngSeed::Fixed(seed),
         failure_persistence: None,
         ..ProptestConfig::default()

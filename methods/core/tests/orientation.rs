@@ -211,7 +211,7 @@ fn assert_same(a: &(f64, Vec<f64>), b: &(f64, Vec<f64>), what: &str) {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig { cases: 128, ..ProptestConfig::default() })]
+    #![proptest_config(bcbench_core::testing::proptest_cases(0x0e1_0213, 128))]
 
     #[test]
     fn edge_conditions_follow_the_edges_for_any_listing((v, bc, start) in case()) {

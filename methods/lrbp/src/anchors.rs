@@ -221,6 +221,7 @@ mod tests {
     }
 
     proptest! {
+        #![proptest_config(bcbench_core::testing::proptest_config(0x5a17_0223))]
         #[test]
         fn spread_keeps_order_and_gap_and_moves_least(
             s in prop::collection::vec(0.0..10.0f64, 1..40), gap in 0.0..0.25f64,

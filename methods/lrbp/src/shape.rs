@@ -111,6 +111,7 @@ mod tests {
     }
 
     proptest! {
+        #![proptest_config(bcbench_core::testing::proptest_config(0x5a17_0113))]
         #[test]
         fn reproduces_biquadratics_and_their_gradients(
             c in prop::array::uniform9(-2.0..2.0f64),

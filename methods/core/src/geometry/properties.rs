@@ -177,7 +177,7 @@ fn in_box(d: &Domain, u: f64, w: f64) -> Vec2 {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig::with_cases(96))]
+    #![proptest_config(crate::testing::proptest_cases(0x9e0_0179, 96))]
 
     #[test]
     fn point_queries_on_fixed_shapes(u in 0.0..1.0f64, w in 0.0..1.0f64) {

@@ -277,12 +277,7 @@ mod tests {
 
     proptest! {
         // A fixed seed, so that every run draws the same cases, and no failure files.
-        #![proptest_config(ProptestConfig {
-            cases: 64,
-            rng_seed: proptest::test_runner::RngSeed::Fixed(2183),
-            failure_persistence: None,
-            ..ProptestConfig::default()
-        })]
+        #![proptest_config(crate::testing::proptest_cases(2183, 64))]
 
         #[test]
         fn polygons_meet_their_constraints(

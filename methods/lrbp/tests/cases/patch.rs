@@ -93,7 +93,7 @@ fn convex_polygon() -> impl Strategy<Value = Vec<Vec2>> {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig { cases: 4, ..ProptestConfig::default() })]
+    #![proptest_config(bcbench_core::testing::proptest_cases(0x9a7c_0095, 4))]
 
     #[test]
     fn ls_lrbp_reproduces_quadratics_with_neumann_data(c in quadratic()) {
