@@ -591,6 +591,40 @@ struct Placement {
     message: String,
 }
 
+impl Placement {
+    /// The largest max/median ratio over the solved grids, with its grid's `n`.
+    fn worst(&self) -> Option<(f64, u64)> {
+        self.grids
+            .iter()
+            .filter(|g| g.4 > 0)
+            .map(|g| (g.3 / g.2, g.0))
+            .max_by(|a, b| a.0.total_cmp(&b.0))
+    }
+
+    /// Whether every run of every grid solved.
+    fn complete(&self) -> bool {
+        self.grids.iter().all(|g| g.4 == g.5)
+    }
+
+    /// Where the study's done-when fails: the worst ratio above the bound, the order below
+    /// it, runs unsolved; empty when it holds.
+    fn misses(&self) -> Vec<String> {
+        let mut why = Vec::new();
+        if let Some((r, n)) = self.worst()
+            && r > PLACEMENT_RATIO
+        {
+            why.push(format!("max/median {} at n = {n}", fmt_f(r)));
+        }
+        if self.order.is_nan() || self.order < PLACEMENT_ORDER {
+            why.push(format!("order {}", fmt_f(self.order)));
+        }
+        if !self.complete() {
+            why.push("not every run solved".to_string());
+        }
+        why
+    }
+}
+
 fn placement_stats(runs: &[RunRecord]) -> Vec<Placement> {
     let mut keys: Vec<(String, String, String)> = Vec::new();
     for r in runs {
@@ -703,14 +737,7 @@ fn placement_findings(stats: &[Placement]) -> String {
     );
     // Every treatment that solved the problem; the done-when is LRBP's.
     for s in stats.iter().filter(|s| s.grids.iter().any(|g| g.4 > 0)) {
-        let worst = s
-            .grids
-            .iter()
-            .filter(|g| g.4 > 0)
-            .map(|g| g.3 / g.2)
-            .fold(f64::NAN, f64::max);
-        let complete = s.grids.iter().all(|g| g.4 == g.5);
-        let pass = complete && worst <= PLACEMENT_RATIO && s.order >= PLACEMENT_ORDER;
+        let worst = s.worst().map_or(f64::NAN, |w| w.0);
         let _ = writeln!(
             out,
             "| {} | {} | {} | {} | {} |",
@@ -718,7 +745,7 @@ fn placement_findings(stats: &[Placement]) -> String {
             s.label,
             fmt_f(worst),
             fmt_f(s.order),
-            match (s.boundary == "lrbp", pass) {
+            match (s.boundary == "lrbp", s.misses().is_empty()) {
                 (false, _) => "–",
                 (true, true) => "met",
                 (true, false) => "not met",
@@ -747,30 +774,13 @@ fn placement_in_words(stats: &[Placement]) -> String {
     let mut out = String::new();
     for label in labels {
         let mine: Vec<&Placement> = stats.iter().filter(|s| s.label == label).collect();
-        let mut misses = Vec::new();
-        for s in &mine {
-            let solved: Vec<_> = s.grids.iter().filter(|g| g.4 > 0).collect();
-            let worst = solved
-                .iter()
-                .max_by(|a, b| (a.3 / a.2).total_cmp(&(b.3 / b.2)))
-                .map(|g| (g.3 / g.2, g.0));
-            let complete = s.grids.iter().all(|g| g.4 == g.5);
-            let mut why = Vec::new();
-            if let Some((r, n)) = worst
-                && r > PLACEMENT_RATIO
-            {
-                why.push(format!("max/median {} at n = {n}", fmt_f(r)));
-            }
-            if s.order.is_nan() || s.order < PLACEMENT_ORDER {
-                why.push(format!("order {}", fmt_f(s.order)));
-            }
-            if !complete {
-                why.push("not every run solved".to_string());
-            }
-            if !why.is_empty() {
-                misses.push(format!("{} ({})", s.problem, why.join(", ")));
-            }
-        }
+        let misses: Vec<String> = mine
+            .iter()
+            .filter_map(|s| {
+                let why = s.misses();
+                (!why.is_empty()).then(|| format!("{} ({})", s.problem, why.join(", ")))
+            })
+            .collect();
         let met = mine.len() - misses.len();
         let _ = write!(out, "{label} meets it on {met} of {} problems", mine.len());
         if misses.is_empty() {

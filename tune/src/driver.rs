@@ -14,7 +14,7 @@ use crate::search::{Outcome, search};
 use crate::stored::{
     FORMAT, ParamOutcome, ProtocolInfo, TUNED_FILE, TrainingInfo, TreatmentOutcome, TunedFile,
 };
-use crate::training::{candidate_params, evaluate, ranges, training_cases};
+use crate::training::{candidate_params, evaluate, ranges, stored_params, training_cases};
 
 /// The search, in words, for the stored file.
 pub const SEARCH: &str = "seeded Latin hypercube of 10 points over the grid of every tuned \
@@ -270,24 +270,4 @@ pub fn tune(
         }
     })?;
     Ok(file)
-}
-
-/// The boundary parameters of `values` (stored JSON values, in the order of `tuned`), as a
-/// manifest would write them; a value of no TOML type (null, array, object) is left out.
-fn stored_params(tuned: &[bcbench_core::TunedParam], values: &[serde_json::Value]) -> toml::Table {
-    let mut t = toml::Table::new();
-    for (p, v) in tuned.iter().zip(values) {
-        // Every searched value is a real, a switch or a name (`ParamValue`): a number is a real.
-        let value = match v {
-            serde_json::Value::Bool(b) => toml::Value::Boolean(*b),
-            serde_json::Value::Number(x) => match x.as_f64() {
-                Some(f) => toml::Value::Float(f),
-                None => continue,
-            },
-            serde_json::Value::String(s) => toml::Value::String(s.clone()),
-            _ => continue,
-        };
-        t.insert(p.name.to_string(), value);
-    }
-    t
 }

@@ -24,6 +24,29 @@ pub fn candidate_params(tuned: &[TunedParam], point: &[usize]) -> toml::Table {
     t
 }
 
+/// The boundary parameters of `values` (stored JSON values, in the order of `tuned`), as a
+/// manifest would write them; a value of no TOML type (null, array, object) is left out.
+pub fn stored_params(
+    tuned: &[bcbench_core::TunedParam],
+    values: &[serde_json::Value],
+) -> toml::Table {
+    let mut t = toml::Table::new();
+    for (p, v) in tuned.iter().zip(values) {
+        // Every searched value is a real, a switch or a name (`ParamValue`): a number is a real.
+        let value = match v {
+            serde_json::Value::Bool(b) => toml::Value::Boolean(*b),
+            serde_json::Value::Number(x) => match x.as_f64() {
+                Some(f) => toml::Value::Float(f),
+                None => continue,
+            },
+            serde_json::Value::String(s) => toml::Value::String(s.clone()),
+            _ => continue,
+        };
+        t.insert(p.name.to_string(), value);
+    }
+    t
+}
+
 /// The ranges of `tuned`, in order.
 pub fn ranges(tuned: &[TunedParam]) -> Vec<SearchRange> {
     tuned.iter().map(|t| t.range).collect()

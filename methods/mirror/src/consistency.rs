@@ -125,8 +125,6 @@ fn on_lattice(setup: &Setup<'_>, x: Vec2) -> bool {
     (u.x - u.x.round()).abs() < SITE_TOL && (u.y - u.y.round()).abs() < SITE_TOL
 }
 
-/// The relative first moment of the interior stencil at `centre` over `neighbours`, or `None`
-/// when the stencil has no weights there (the assembly reports that case itself).
 /// The interior stencil's relative first moment at `centre` on `neighbours`: `Ok(None)` when
 /// its weights have no scale, `Err` with the scheme's reason when it cannot build one there.
 fn relative_moment(

@@ -109,16 +109,13 @@ impl BoundaryTreatment for Vpm {
             let delta = (d.position - walls[k].position).dot(&wall_normal[k]);
             (NodeRef::Extra(k), wall_flux[k], delta)
         };
+        let all: Vec<&Site> = dummies.iter().collect();
         let mut dummies_from_walls = 0;
         disc.ghosts = match self.params.dummy_rule {
-            DummyRule::Wall => {
-                let dummies: Vec<&Site> = dummies.iter().collect();
-                dummy_ghosts(&dummies, &wall_pos, wall_radius, dr, from_wall).0
-            }
+            DummyRule::Wall => dummy_ghosts(&all, &wall_pos, wall_radius, dr, from_wall).0,
             DummyRule::Fluid => {
                 // The normal and the datum at the dummy's own foot on Γ; q = 0 on Dirichlet.
                 let positions = &particles.positions;
-                let all: Vec<&Site> = dummies.iter().collect();
                 let (mut ghosts, orphans) =
                     dummy_ghosts(&all, positions, depth + 3.0 * dr, dr, |d, k| {
                         let foot = domain.nearest(d.position);

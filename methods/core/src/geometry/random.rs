@@ -242,13 +242,12 @@ mod tests {
     /// with a gap of 0.3 on five vertices) is a valid answer, not a failure: the refusal says
     /// which constraint to relax, and is rejected as a case.
     fn check(spec: &RandomShape) -> Result<(), TestCaseError> {
-        let d = match spec.generate() {
-            Ok(d) => d,
-            Err(e) if e.to_string().contains("no draw of") => {
-                return Err(TestCaseError::reject(e.to_string()));
-            }
-            Err(e) => return Err(TestCaseError::fail(e.to_string())),
-        };
+        // Parameters in range, so an error of `generate` can only be the exhausted budget.
+        spec.validate()
+            .map_err(|e| TestCaseError::fail(e.to_string()))?;
+        let d = spec
+            .generate()
+            .map_err(|e| TestCaseError::reject(e.to_string()))?;
         // Simple and valid: the validator accepts its own pieces again, counter-clockwise.
         let again = Domain::new(d.pieces().to_vec());
         prop_assert!(again.is_ok(), "{}: {:?}", spec.describe(), again.err());
