@@ -38,7 +38,8 @@
 //! leave some supports with four), the pairing is declined with the scheme's reason: the
 //! assembly would fail on the same support. With perturbed
 //! particles the fluid itself is off the lattice and the interior scheme's own inconsistency
-//! is the subject of the study, so this test is then not made.
+//! is the subject of the study, so the first moments are then not judged; the stencils are,
+//! since a support the scheme refuses fails the assembly whatever the layout.
 //!
 //! Cost: O(N_wall) for the first test (a cell list of the images per piece); for the second,
 //! one nearest-piece query per particle (O(N · pieces)) and one stencil evaluation per
@@ -61,10 +62,10 @@ const MOMENT_TOL: f64 = 1e-8;
 /// Both tests of the module documentation.
 pub(crate) fn check(setup: &Setup<'_>, images: &Images, treatment: &str) -> Result<(), Error> {
     reaches_first_row(setup, images, treatment)?;
-    if setup.particles.spec.noise == 0.0 {
-        consistent_off_lattice(setup, &images.ghosts, treatment)?;
-    }
-    Ok(())
+    // With perturbed particles the interior scheme's own inconsistency is the subject of the
+    // study: only the stencils are checked, not their first moments.
+    let moments = setup.particles.spec.noise == 0.0;
+    consistent_off_lattice(setup, &images.ghosts, treatment, moments)
 }
 
 /// The first test: across every piece, some imaged particle has an image in its support.
@@ -143,12 +144,14 @@ fn relative_moment(
     Ok((scale > 0.0).then(|| m.norm() / scale))
 }
 
-/// The second test: the interior stencil is first-order consistent on every support that
-/// contains an off-lattice image.
+/// The second test: the interior scheme builds its stencil on the support of every particle
+/// within `r_e` of the wall or next to an off-lattice image, and, when `moments`, that
+/// stencil is first-order consistent on every support that contains an off-lattice image.
 fn consistent_off_lattice(
     setup: &Setup<'_>,
     ghosts: &[Ghost],
     treatment: &str,
+    moments: bool,
 ) -> Result<(), Error> {
     let off: Vec<Vec2> = ghosts
         .iter()
@@ -181,15 +184,15 @@ fn consistent_off_lattice(
         let moment = relative_moment(setup, x, &hood).map_err(|e| Error::Unsupported {
             treatment: treatment.into(),
             message: format!(
-                "{} of its images lie off the lattice (across a curved or oblique wall), and \
-                 the interior scheme cannot build its stencil on the support of ({:.6}, {:.6}), \
+                "{} of its images lie off the lattice (across a curved or oblique wall, or \
+                 images of perturbed particles), and the interior scheme cannot build its stencil on the support of ({:.6}, {:.6}), \
                  fluid particles and images together: {e}",
                 off.len(),
                 x.x,
                 x.y
             ),
         })?;
-        if let Some(m) = moment.filter(|_| next_to_off)
+        if let Some(m) = moment.filter(|_| moments && next_to_off)
             && worst.is_none_or(|(w, _)| m > w)
         {
             worst = Some((m, x));

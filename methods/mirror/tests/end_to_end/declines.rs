@@ -95,3 +95,25 @@ fn ls_is_declined_where_the_images_leave_a_support_too_few_points() {
     .offset([0.6329460844724781, 0.13018955575838242]);
     assert_declined(&case, &ls(), "cannot build its stencil");
 }
+
+/// The same refusal on perturbed particles (0.1 dr of noise), where the first moments are
+/// not judged but the stencils still are: a 25° wedge off the lattice, both seeds of the
+/// check at n = 21.
+#[test]
+fn ls_is_declined_where_the_images_leave_a_support_too_few_points_on_noisy_particles() {
+    let wedge = bcbench_core::testing::polygon(&[(0.3, 0.4), (6.1, 1.2), (0.9, 3.3)]);
+    for seed in [11, 12] {
+        let case = Case::new(
+            wedge.clone(),
+            Arc::new(
+                bcbench_core::Expression::parse("exp(0.25*x - 0.3*y) + sin(0.6*x + 0.5*y + 0.2)")
+                    .unwrap(),
+            ),
+            &[Neumann],
+        )
+        .nodes(21)
+        .offset([0.37, 0.61])
+        .noise(0.1, seed);
+        assert_declined(&case, &ls(), "cannot build its stencil");
+    }
+}
