@@ -58,7 +58,7 @@ pub enum Error {
     Discretisation(String),
     /// The linear system is singular or too ill-conditioned to trust.
     #[error("linear solve failed: {0}")]
-    Solve(String),
+    Solve(#[from] bcbench_linalg::SolveError),
 }
 
 /// A count for a message: three significant digits, or a bound when it overflows.

@@ -11,8 +11,8 @@
 //!   closure equations, derived (ghost) points, fluid particles tied to other unknowns, and
 //!   boundary probes where the wall pressure is read back;
 //! - the core assembles the global sparse system ([`assemble`]), solves it with sparse LU
-//!   ([`LinearSystem::solve`]) and measures the errors against the exact solution
-//!   ([`evaluate`]).
+//!   or a Krylov method ([`LinearSystem::solve`], from `bcbench-linalg`, re-exported here) and
+//!   measures the errors against the exact solution ([`evaluate`]).
 //!
 //! Both are [`Plugin`]s, which the harness's registry builds from manifest parameters, and
 //! [`pipeline::run`] chains the steps of one case. Plugins depend on this crate alone and use
@@ -20,14 +20,16 @@
 #![deny(missing_docs)]
 
 pub use assembly::{Assembled, assemble, merge_terms};
+pub use bcbench_linalg::{
+    IterativeParams, KrylovMethod, LinearSystem, Preconditioner, SolveError, SolveReport,
+    SolveTimings, Solver,
+};
 pub use error::{Error, EvaluationError, GeometryError, SolutionError, StencilError};
 pub use evaluation::{Evaluation, evaluate, evaluate_checked};
 pub use geometry::{
     Arc, BoundaryPoint, Domain, Nearest, Piece, RandomShape, Segment, Vertex, random, shapes,
 };
 pub use gradient::{GRADIENT_SUPPORT, ls_gradients, wall_gradient_error};
-pub use krylov::{IterativeParams, KrylovMethod, Preconditioner, Solver};
-pub use linsolve::{LinearSystem, SolveReport, SolveTimings};
 pub use metrics::{ErrorNorms, convergence_orders, global_order, relative_errors};
 pub use neighbours::CellList;
 pub use particles::{LatticeSpec, Layout, MAX_LATTICE_SITES, MAX_OFFSET, Particles};
@@ -49,15 +51,11 @@ pub use tuning::{FixedParam, ParamValue, SearchRange, TunedParam, Tuning, Tuning
 /// A point or a vector of the plane, in f64.
 pub type Vec2 = nalgebra::Vector2<f64>;
 
-mod amg;
 mod assembly;
-mod condition;
 mod error;
 mod evaluation;
 mod geometry;
 mod gradient;
-mod krylov;
-mod linsolve;
 mod metrics;
 pub mod neighbourhood;
 mod neighbours;
@@ -69,7 +67,6 @@ mod rng;
 mod scheme;
 mod sharp_limits;
 mod solution;
-mod sparse_lu;
 pub mod taylor;
 #[cfg(any(test, feature = "testing"))]
 pub mod testing;

@@ -156,7 +156,12 @@ pub fn run_with(
     let start = Instant::now();
     let (solution, report, steps) = match assembled.system.solve_with(solver) {
         Ok(s) => s,
-        Err(error) => return Err(Failure { error, diagnostics }),
+        Err(error) => {
+            return Err(Failure {
+                error: error.into(),
+                diagnostics,
+            });
+        }
     };
     timings.solve = start.elapsed();
     timings.factorisation = steps.factorisation;

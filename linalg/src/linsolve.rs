@@ -23,7 +23,7 @@
 
 use std::time::{Duration, Instant};
 
-use crate::Error;
+use crate::SolveError;
 use crate::condition::{Factors, Inverse};
 use crate::krylov::{self, Csr, Operator, Solver};
 use crate::sparse_lu::SparseLu;
@@ -89,33 +89,33 @@ impl LinearSystem {
     }
 
     /// Solves by sparse LU with partial pivoting. Returns the unknowns (border excluded) and a
-    /// report. A singular or ill-conditioned matrix is an [`Error::Solve`], never NaN.
+    /// report. A singular or ill-conditioned matrix is an [`SolveError`], never NaN.
     ///
     /// Cost: one symbolic and one numeric sparse LU factorisation, then two triangular
     /// solves; for 2D stencils about O(N^1.5) with nested-dissection-like orderings.
-    pub fn solve(&self) -> Result<(Vec<f64>, SolveReport), Error> {
+    pub fn solve(&self) -> Result<(Vec<f64>, SolveReport), SolveError> {
         self.solve_with(&Solver::Lu).map(|(x, r, _)| (x, r))
     }
 
     /// Solves with `solver`: [`Solver::Lu`] as [`LinearSystem::solve`], or a preconditioned
-    /// Krylov method, which fails with [`Error::Solve`] (and the reason) when it does not
+    /// Krylov method, which fails with [`SolveError`] (and the reason) when it does not
     /// reach its tolerance within its iteration limit. Also returns the time of each step.
     pub fn solve_with(
         &self,
         solver: &Solver,
-    ) -> Result<(Vec<f64>, SolveReport, SolveTimings), Error> {
+    ) -> Result<(Vec<f64>, SolveReport, SolveTimings), SolveError> {
         let n = self.dim();
         if n == 0 || (self.bordered && n == 1) {
-            return Err(Error::Solve("the system has no unknowns".into()));
+            return Err(SolveError("the system has no unknowns".into()));
         }
         for (i, row) in self.rows.iter().enumerate() {
             if row.is_empty() {
-                return Err(Error::Solve(format!(
+                return Err(SolveError(format!(
                     "row {i} is empty: an unknown has no equation"
                 )));
             }
             if row.iter().any(|&(j, v)| j >= n || !v.is_finite()) {
-                return Err(Error::Solve(format!(
+                return Err(SolveError(format!(
                     "row {i} has a non-finite coefficient or a column out of range"
                 )));
             }
@@ -139,13 +139,13 @@ impl LinearSystem {
         };
         let start = Instant::now();
         if sol.iter().any(|v| !v.is_finite()) {
-            return Err(Error::Solve(
+            return Err(SolveError(
                 "the matrix is singular: LU produced non-finite values".into(),
             ));
         }
         let residual = self.relative_residual(&sol);
         if residual.is_nan() || residual > RESIDUAL_LIMIT {
-            return Err(Error::Solve(format!(
+            return Err(SolveError(format!(
                 "the matrix is singular or ill-conditioned: relative residual {residual:.3e} after {}",
                 if iterations.is_some() {
                     "the iterative solve"
@@ -236,7 +236,7 @@ impl LinearSystem {
         &self,
         p: &krylov::IterativeParams,
         timings: &mut SolveTimings,
-    ) -> Result<(Vec<f64>, usize), Error> {
+    ) -> Result<(Vec<f64>, usize), SolveError> {
         let start = Instant::now();
         let m = self.dim() - usize::from(self.bordered);
         let a = Csr::from_rows(&self.rows, m, None);
@@ -253,7 +253,7 @@ impl LinearSystem {
         } else {
             krylov::preconditioner(p.preconditioner, &a)
         }
-        .map_err(|e| Error::Solve(format!("cannot build the preconditioner: {e}")))?;
+        .map_err(|e| SolveError(format!("cannot build the preconditioner: {e}")))?;
         let op = Operator {
             a: &a,
             bordered: self.bordered,
@@ -261,7 +261,7 @@ impl LinearSystem {
         };
         timings.factorisation = start.elapsed();
         let start = Instant::now();
-        let out = krylov::solve(&op, &self.rhs, p).map_err(Error::Solve)?;
+        let out = krylov::solve(&op, &self.rhs, p).map_err(SolveError)?;
         timings.solve = start.elapsed();
         Ok((out.x, out.iterations))
     }
@@ -315,9 +315,12 @@ impl LinearSystem {
     /// The bordered solve by deflation at a few rows `r`: the first whose result satisfies the
     /// bordered equations wins. A row fails when `e_r` lies in the range of `A` (its left null
     /// vector vanishes there), which no single fixed choice can rule out.
-    fn solve_bordered(&self, timings: &mut SolveTimings) -> Result<(Vec<f64>, Factors), Error> {
+    fn solve_bordered(
+        &self,
+        timings: &mut SolveTimings,
+    ) -> Result<(Vec<f64>, Factors), SolveError> {
         let m = self.dim() - 1;
-        let mut last = Err(Error::Solve("no deflation row was tried".into()));
+        let mut last = Err(SolveError("no deflation row was tried".into()));
         let mut tried = Vec::new();
         for r in [0, m / 2, m - 1, m / 3, (2 * m) / 3] {
             if tried.contains(&r) {
@@ -335,7 +338,7 @@ impl LinearSystem {
     }
 
     /// Sparse LU of the first `m` rows and columns, plus `shift` added at `(r, r)`.
-    fn factor(&self, m: usize, shift: Option<(usize, f64)>) -> Result<SparseLu, Error> {
+    fn factor(&self, m: usize, shift: Option<(usize, f64)>) -> Result<SparseLu, SolveError> {
         use faer::sparse::Triplet;
         let mut triplets = Vec::with_capacity(self.rows.iter().map(Vec::len).sum::<usize>() + 1);
         for (i, row) in self.rows.iter().take(m).enumerate() {
@@ -348,10 +351,10 @@ impl LinearSystem {
         if let Some((r, alpha)) = shift {
             triplets.push(Triplet::new(r, r, alpha));
         }
-        SparseLu::factor(m, &triplets).map_err(Error::Solve)
+        SparseLu::factor(m, &triplets).map_err(SolveError)
     }
 
-    fn solve_plain(&self, timings: &mut SolveTimings) -> Result<(Vec<f64>, Factors), Error> {
+    fn solve_plain(&self, timings: &mut SolveTimings) -> Result<(Vec<f64>, Factors), SolveError> {
         let n = self.dim();
         let start = Instant::now();
         let lu = self.factor(n, None)?;
@@ -373,7 +376,7 @@ impl LinearSystem {
         &self,
         r: usize,
         timings: &mut SolveTimings,
-    ) -> Result<(Vec<f64>, Factors), Error> {
+    ) -> Result<(Vec<f64>, Factors), SolveError> {
         use faer::prelude::*;
         let m = self.dim() - 1;
         let alpha = self.shift(r);
@@ -391,7 +394,7 @@ impl LinearSystem {
         let column = |c: usize| -> Vec<f64> { (0..m).map(|i| z[(i, c)]).collect() };
         let (zf, zr, z1) = (column(0), column(1), column(2));
         let x = undeflate(&zf, &zr, &z1, r, alpha, 0.0).ok_or_else(|| {
-            Error::Solve(
+            SolveError(
                 "the pure-Neumann system is singular: its null space is not the constants".into(),
             )
         })?;
@@ -624,7 +627,7 @@ mod tests {
             rhs: vec![1.0, 2.0],
             bordered: false,
         };
-        assert!(matches!(s.solve(), Err(Error::Solve(_))));
+        assert!(matches!(s.solve(), Err(SolveError(_))));
     }
 
     #[test]
@@ -728,7 +731,7 @@ mod tests {
             ..Default::default()
         });
         match s.solve_with(&solver) {
-            Err(Error::Solve(m)) => assert!(m.contains("did not converge"), "{m}"),
+            Err(SolveError(m)) => assert!(m.contains("did not converge"), "{m}"),
             other => panic!("expected a solve error, got {other:?}"),
         }
     }
