@@ -94,17 +94,21 @@ impl Context<'_> {
     }
 
     /// The Q2 interpolant at `x` on the cell of the D node nearest to `target` (the mean over
-    /// tied nodes), searched within `reach` steps of the node nearest to `x`, widened if none
-    /// is found.
-    fn interpolant(&self, x: Vec2, target: Vec2, reach: i64) -> Result<Affine, Error> {
+    /// tied nodes), searched within `reach` steps of the node nearest to `x`, widened one
+    /// ring at a time up to `d_search` more steps if none is found; with the number of
+    /// steps the search took.
+    fn interpolant(&self, x: Vec2, target: Vec2, reach: i64) -> Result<(Affine, i64), Error> {
         let around = self.lattice.nearest_site(x);
-        let slots = (reach..=reach + 3)
-            .map(|r| self.lattice.nearest_d(around, r, target))
-            .find(|s| !s.is_empty())
+        let last = reach + self.params.d_search as i64;
+        let (steps, slots) = (reach..=last)
+            .map(|r| (r, self.lattice.nearest_d(around, r, target)))
+            .find(|s| !s.1.is_empty())
             .ok_or_else(|| {
                 Error::Discretisation(format!(
-                    "no background D node near ({:.6}, {:.6}): the domain is too thin for the \
-                     background lattice",
+                    "no background D node within {last} lattice steps of ({:.6}, {:.6}): the \
+                     domain is too thin for the background lattice there (a corner sharper \
+                     than LRBP's declared limit?); raise `d_search` (at most 64) to search \
+                     farther",
                     x.x, x.y
                 ))
             })?;
@@ -116,10 +120,11 @@ impl Context<'_> {
             })
             .collect();
         let (terms, _) = self.averaged(&slots, &rows)?;
-        Ok(Affine {
+        let value = Affine {
             terms,
             constant: 0.0,
-        })
+        };
+        Ok((value, steps))
     }
 
     fn d_closure(&self, slot: usize) -> Result<(CellClosure, f64), Error> {
@@ -337,9 +342,11 @@ pub(crate) fn discretise(params: &LrbpParams, setup: &Setup<'_>) -> Result<Discr
         .par_iter()
         .map(|&i| {
             let x = particles.positions[i];
-            ctx.interpolant(x, x, 1).map(|a| (i, a))
+            ctx.interpolant(x, x, 1).map(|(a, steps)| ((i, a), steps))
         })
         .collect::<Result<Vec<_>, _>>()?;
+    let tie_search = tied.iter().map(|t| t.1).max().unwrap_or(0);
+    let tied: Vec<(usize, Affine)> = tied.into_iter().map(|t| t.0).collect();
 
     // Boundary probes, in arc-length order.
     let offset = params.g_cell_offset * ctx.radius;
@@ -347,20 +354,25 @@ pub(crate) fn discretise(params: &LrbpParams, setup: &Setup<'_>) -> Result<Discr
         .sample_boundary(params.probe_spacing * dr)
         .par_iter()
         .map(|b| {
-            let value = ctx.interpolant(b.position, b.position - offset * b.normal, 2)?;
-            Ok(BoundaryProbe {
+            let (value, steps) = ctx.interpolant(b.position, b.position - offset * b.normal, 2)?;
+            let probe = BoundaryProbe {
                 position: b.position,
                 arc_length: b.arc_length,
                 value,
-            })
+            };
+            Ok((probe, steps))
         })
         .collect::<Result<Vec<_>, Error>>()?;
+    let probe_search = probes.iter().map(|p| p.1).max().unwrap_or(0);
+    let probes: Vec<BoundaryProbe> = probes.into_iter().map(|p| p.0).collect();
 
     let diagnostics = vec![
         ("nodes_G".to_string(), n_g as f64),
         ("nodes_D".to_string(), n_d as f64),
         ("nodes_M".to_string(), n_m as f64),
         ("band_particles".to_string(), tied.len() as f64),
+        ("tie_search_steps".to_string(), tie_search as f64),
+        ("probe_search_steps".to_string(), probe_search as f64),
         ("cut_D_regions".to_string(), cut as f64),
         ("min_D_region_fraction".to_string(), min_fraction),
         ("anchor_min_gap_h".to_string(), stats.min_gap / h),

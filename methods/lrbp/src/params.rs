@@ -77,6 +77,15 @@ pub struct LrbpParams {
     /// Gauss–Legendre points of the radial factor of the polar area rule (Eq. 8–9). Default
     /// 4: exact for sources that are polynomials of degree 6.
     pub radial_points: usize,
+    /// How many lattice steps beyond its first window a band particle or a boundary probe
+    /// searches for its nearest D node, one ring at a time (the first ring with a D node
+    /// wins, so a wider search changes nothing where a nearer ring has one). Default 24:
+    /// where a corner is sharper than the background cell the tip has no D node within a
+    /// few steps, and the value is then the Q2 extrapolation of the nearest cell; on the
+    /// training triangles of README, "Sharp corners", only the boundary probes at the tips
+    /// search beyond the first window, and 12 steps reach a D node from every tip down to
+    /// 8° (24 is twice that). Cost: `(2·(reach + d_search) + 1)²` nodes scanned per point at worst.
+    pub d_search: usize,
     /// Spacing of the boundary probes (where the wall pressure is read back), in units of
     /// `dr`. Default 1.
     pub probe_spacing: f64,
@@ -162,6 +171,13 @@ pub const TUNING: Tuning = Tuning {
             source: "quadrature exactness (Eq. 8-9): exact for degree-6 sources",
         },
         FixedParam {
+            name: "d_search",
+            source: "shared with LRBP (paper), the reading of 'the nearest D node': twice the \
+                     12 steps the probes at the tips of the training triangles need down to \
+                     8° (README, Sharp corners); changes nothing where a D node lies within \
+                     3 steps",
+        },
+        FixedParam {
             name: "probe_spacing",
             source: "where the wall pressure is read back: a measurement, not the method",
         },
@@ -184,6 +200,7 @@ impl Default for LrbpParams {
             line_points: 8,
             max_arc_span: std::f64::consts::FRAC_PI_4,
             radial_points: 4,
+            d_search: 24,
             probe_spacing: 1.0,
         }
     }
@@ -237,6 +254,7 @@ impl LrbpParams {
             " (radians)",
         )?;
         count("radial_points", self.radial_points, 1, 32)?;
+        count("d_search", self.d_search, 0, 64)?;
         range(
             "probe_spacing",
             self.probe_spacing,

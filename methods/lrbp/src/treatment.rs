@@ -4,12 +4,13 @@ use bcbench_core::{Capabilities, Layout, Sharpness};
 
 use crate::LrbpParams;
 
-/// The sharpest corner LRBP runs on (README, "Sharp corners and thin gaps"): below 20° the
-/// tip has no background D node near it.
+/// The sharpest corner LRBP runs on (README, "Sharp corners and thin gaps"): the training
+/// triangles run down to 8°, where the boundary probe at the tip searches 12 lattice steps
+/// for its nearest D node (`d_search` allows 24).
 const SHARPNESS: Sharpness = Sharpness::min_angle(
-    20.0,
-    "no background D node near the tip: failed on right triangles of 15° and 10° at every \
-     resolution, and on the 10° wedge of experiments/corners.toml",
+    8.0,
+    "the sharpest training triangle (README, Sharp corners): below it the tip's boundary \
+     probe may find no background D node within `d_search` steps",
 );
 
 /// Local regular-distributed background particles. See the crate documentation.

@@ -2,6 +2,7 @@
 
 mod support;
 
+mod acute;
 mod concave;
 mod convergence;
 mod mixed;

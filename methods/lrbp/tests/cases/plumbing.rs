@@ -90,6 +90,8 @@ fn diagnostics_have_a_stable_order() {
         "nodes_D",
         "nodes_M",
         "band_particles",
+        "tie_search_steps",
+        "probe_search_steps",
         "cut_D_regions",
         "min_D_region_fraction",
         "anchor_min_gap_h",
