@@ -83,8 +83,8 @@ pub struct LrbpParams {
     /// where a corner is sharper than the background cell the tip has no D node within a
     /// few steps, and the value is then the Q2 extrapolation of the nearest cell; on the
     /// training triangles of README, "Sharp corners", only the boundary probes at the tips
-    /// search beyond the first window, and 12 steps reach a D node from every tip down to
-    /// 8° (24 is twice that). Cost: `(2·(reach + d_search) + 1)²` nodes scanned per point at worst.
+    /// search beyond the first window, and 13 steps reach a D node from every tip down to
+    /// 8° (`experiments/tuning/acute.toml`; 24 is about twice that). Cost: `(2·(reach + d_search) + 1)²` nodes scanned per point at worst.
     pub d_search: usize,
     /// Spacing of the boundary probes (where the wall pressure is read back), in units of
     /// `dr`. Default 1.
@@ -172,9 +172,9 @@ pub const TUNING: Tuning = Tuning {
         },
         FixedParam {
             name: "d_search",
-            source: "shared with LRBP (paper), the reading of 'the nearest D node': twice the \
-                     12 steps the probes at the tips of the training triangles need down to \
-                     8° (README, Sharp corners); changes nothing where a D node lies within \
+            source: "shared with LRBP (paper), the reading of 'the nearest D node': about twice \
+                     the 13 steps the probes at the tips of the training triangles \
+                     (experiments/tuning/acute.toml) need down to 8° (README, Sharp corners); changes nothing where a D node lies within \
                      3 steps",
         },
         FixedParam {

@@ -5,8 +5,8 @@ use bcbench_core::{Capabilities, Layout, Sharpness};
 use crate::LrbpParams;
 
 /// The sharpest corner LRBP runs on (README, "Sharp corners and thin gaps"): the training
-/// triangles run down to 8°, where the boundary probe at the tip searches 12 lattice steps
-/// for its nearest D node (`d_search` allows 24).
+/// triangles (`experiments/tuning/acute.toml`) run down to 8°, where the boundary probe at the
+/// tip searches up to 13 lattice steps for its nearest D node (`d_search` allows 24).
 const SHARPNESS: Sharpness = Sharpness::min_angle(
     8.0,
     "the sharpest training triangle (README, Sharp corners): below it the tip's boundary \
