@@ -84,6 +84,25 @@ pub fn quantile_sorted(s: &[f64], q: f64) -> f64 {
     s[lo] + (h - lo as f64) * (s[hi] - s[lo])
 }
 
+/// The standard normal quantile of 0.975: the `z` of a two-sided 95% interval.
+pub const Z95: f64 = 1.959963984540054;
+
+/// The Wilson score interval (Wilson 1927) of a proportion, `k` successes in `n` trials, for
+/// the normal quantile `z` ([`Z95`] for 95%): `(p̂ + z²/2n ± z √(p̂(1−p̂)/n + z²/4n²)) / (1 +
+/// z²/n)`, clamped to [0, 1]. Unlike the normal interval it stays inside [0, 1] and is not
+/// empty at `k = 0` or `k = n`. `None` for `n = 0` or `k > n`. Cost O(1).
+pub fn wilson_interval(k: u64, n: u64, z: f64) -> Option<(f64, f64)> {
+    if n == 0 || k > n {
+        return None;
+    }
+    let (nf, p) = (n as f64, k as f64 / n as f64);
+    let z2 = z * z;
+    let denom = 1.0 + z2 / nf;
+    let centre = (p + z2 / (2.0 * nf)) / denom;
+    let half = z * (p * (1.0 - p) / nf + z2 / (4.0 * nf * nf)).sqrt() / denom;
+    Some(((centre - half).max(0.0), (centre + half).min(1.0)))
+}
+
 /// The median (NaN for an empty sample).
 pub fn median(x: &[f64]) -> f64 {
     quantile_sorted(&sorted(x), 0.5)
@@ -374,6 +393,24 @@ pub fn paired(a: &[f64], b: &[f64]) -> Paired {
 
 #[cfg(test)]
 mod tests {
+    #[test]
+    fn wilson_interval_matches_the_closed_form_and_stays_in_the_unit_interval() {
+        // Reference values of the closed form, evaluated independently in double precision.
+        let (lo, hi) = wilson_interval(30, 32, Z95).unwrap();
+        assert!((lo - 0.798_528_768_558_454_2).abs() < 1e-14, "{lo}");
+        assert!((hi - 0.982_689_432_968_359).abs() < 1e-14, "{hi}");
+        let (lo, hi) = wilson_interval(0, 10, Z95).unwrap();
+        assert_eq!(lo, 0.0);
+        assert!((hi - 0.277_532_799_862_889_2).abs() < 1e-14, "{hi}");
+        let (lo, hi) = wilson_interval(10, 10, Z95).unwrap();
+        assert!(
+            (lo - 0.722_467_200_137_110_7).abs() < 1e-14 && hi <= 1.0,
+            "{lo} {hi}"
+        );
+        assert_eq!(wilson_interval(1, 0, Z95), None);
+        assert_eq!(wilson_interval(3, 2, Z95), None);
+    }
+
     use super::*;
 
     fn close(a: f64, b: f64, tol: f64) -> bool {
