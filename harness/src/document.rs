@@ -339,6 +339,14 @@ impl<'d, 'i> Node<'d, 'i> {
         Ok(value)
     }
 
+    /// The value as a boolean (`true` or `false`).
+    pub(crate) fn as_bool(&self) -> Result<bool, ManifestError> {
+        match self.value.get_ref() {
+            DeValue::Boolean(b) => Ok(*b),
+            _ => Err(self.wrong_type("true or false")),
+        }
+    }
+
     /// The value as an integer in `[min, max]`.
     pub(crate) fn as_integer(&self, min: i64, max: i64) -> Result<i64, ManifestError> {
         let DeValue::Integer(i) = self.value.get_ref() else {

@@ -75,34 +75,49 @@ enum Outcome {
     Outside,
     /// The treatment declined `k` of `m` runs itself.
     Declined(usize, usize),
-    /// Every run solved: the order of the median error over the offsets, if it has one.
-    Solved(Option<f64>),
+    /// Every run inside the declared capabilities solved, and `outside` of the `m` runs
+    /// were skipped as outside them (the coarse grids of a shape thinner than the treatment
+    /// supports, say): the order of the median error over the offsets, over the grids
+    /// inside, if it has one.
+    Solved {
+        /// The order of the median L2 error over the grids inside.
+        order: Option<f64>,
+        /// How many grids it is fitted over.
+        grids: usize,
+        /// Runs outside the declared capabilities.
+        outside: usize,
+        /// All runs.
+        runs: usize,
+    },
+}
+
+/// Whether a skipped run was skipped by the harness as outside the declared capabilities
+/// (rather than declined by the treatment itself).
+fn is_outside(r: &RunRecord) -> bool {
+    r.status == Status::Skipped && r.message.contains("does not support")
 }
 
 /// The outcome of one shape's runs.
 fn outcome(runs: &[&RunRecord]) -> Outcome {
     let m = runs.len();
     let failed = runs.iter().filter(|r| r.status == Status::Failed).count();
-    let skipped: Vec<&&RunRecord> = runs
-        .iter()
-        .filter(|r| r.status == Status::Skipped)
-        .collect();
     if failed > 0 {
         return Outcome::Failed(failed, m);
     }
-    if skipped.len() == m
-        && skipped
-            .iter()
-            .all(|r| r.message.contains("does not support"))
-    {
+    let outside = runs.iter().filter(|r| is_outside(r)).count();
+    if outside == m {
         return Outcome::Outside;
     }
-    if !skipped.is_empty() {
-        return Outcome::Declined(skipped.len(), m);
+    let declined = runs
+        .iter()
+        .filter(|r| r.status == Status::Skipped && !is_outside(r))
+        .count();
+    if declined > 0 {
+        return Outcome::Declined(declined, m);
     }
-    // Every run solved: the order of the median over the offsets, grid by grid.
+    // Every run inside solved: the order of the median over the offsets, grid by grid.
     let mut by_dr: BTreeMap<u64, Vec<f64>> = BTreeMap::new();
-    for r in runs {
+    for r in runs.iter().filter(|r| !is_outside(r)) {
         if let (Some(dr), Some(e)) = (r.dr, r.l2) {
             by_dr.entry(dr.to_bits()).or_default().push(e);
         }
@@ -111,21 +126,43 @@ fn outcome(runs: &[&RunRecord]) -> Outcome {
         .into_iter()
         .map(|(dr, v)| (f64::from_bits(dr), crate::stats::median(&v)))
         .unzip();
-    Outcome::Solved(global_order(&h, &e))
+    Outcome::Solved {
+        order: global_order(&h, &e),
+        grids: h.len(),
+        outside,
+        runs: m,
+    }
 }
 
-/// The cell of one shape: its runs' statuses and the order of their median error.
+/// The cell of one shape: its runs' statuses and the order of their median error; `true`
+/// when every run solved.
 fn cell(runs: &[&RunRecord]) -> (String, bool) {
     match outcome(runs) {
         Outcome::Failed(k, m) => (format!("FAIL {k}/{m}"), false),
         Outcome::Outside => ("skip".into(), false),
         Outcome::Declined(k, m) => (format!("declined {k}/{m}"), false),
-        Outcome::Solved(order) => (
-            order.map_or_else(|| "ok".into(), |o| format!("{o:.2}")),
-            true,
-        ),
+        Outcome::Solved {
+            order,
+            outside,
+            runs,
+            ..
+        } => {
+            let order = order.map_or_else(|| "ok".into(), |o| format!("{o:.2}"));
+            if outside == 0 {
+                (order, true)
+            } else {
+                (
+                    format!("outside {outside}/{runs}, {order} on the rest"),
+                    false,
+                )
+            }
+        }
     }
 }
+
+/// The fewest grids inside the declared capabilities on which a random shape is judged: an
+/// order over fewer says little.
+const PASS_GRIDS: usize = 3;
 
 /// The label of a run's method: its manifest label, else `boundary/interior`.
 fn method_label(r: &RunRecord) -> String {
@@ -188,10 +225,11 @@ fn pass_table(
             row.shapes += 1;
             match outcome(runs) {
                 Outcome::Outside => row.outside += 1,
+                Outcome::Solved { grids, .. } if grids < PASS_GRIDS => row.outside += 1,
                 Outcome::Declined(..) => row.declined += 1,
                 Outcome::Failed(..) => row.failed += 1,
-                Outcome::Solved(o) => {
-                    if let Some(o) = o {
+                Outcome::Solved { order, .. } => {
+                    if let Some(o) = order {
                         row.orders.push((o, shape.clone()));
                         if o >= PASS_ORDER {
                             row.passed += 1;
@@ -245,7 +283,7 @@ fn pass_table(
                     .map_or_else(|| "–".into(), |(o, s)| format!("{o:.2} ({s})"))
             }),
         )
-        .note(&format!("a shape passes when every run solves and the order of the median L2 error over the offsets is at least {PASS_ORDER}; the rate is over the shapes inside the treatment's declared capabilities (shapes − outside), a declined or failed shape counts as not passing"))
+        .note(&format!("a shape passes when every run inside the treatment's declared capabilities solves and the order of the median L2 error over the offsets, fitted over those grids, is at least {PASS_ORDER}; a shape with fewer than {PASS_GRIDS} grids inside is outside; the rate is over the shapes inside (shapes − outside), and a declined or failed shape counts as not passing"))
         .note("95% CI: the Wilson score interval of the proportion");
     (t, rows)
 }
@@ -336,7 +374,7 @@ fn stop_table(name: &str, title: &str, runs: &[RunRecord]) -> Table {
     }
     t.text("stops at", stops)
         .note("a number: every run solved, and it is the order of the median L2 error over the offsets")
-        .note("skip: outside the treatment's declared capabilities; declined k/m: the treatment refused k of m runs; FAIL k/m: k runs failed inside its declared capabilities")
+        .note("skip: outside the treatment's declared capabilities; outside k/m: k of m runs are (a shape thinner than the treatment supports at the coarse grids), with the order over the rest; declined k/m: the treatment refused k of m runs; FAIL k/m: k runs failed inside its declared capabilities")
 }
 
 /// Writes the part's sections to `out` from the logs under `results`, and its tables under
@@ -389,11 +427,12 @@ pub fn build(out: &mut Doc, results: &Path, paper: &Path) -> Result<Stops, Repor
         out.push_str(
             "Every treatment with the MPS and the LS interior on sixteen random polygons drawn \
              by the shape generator (`experiments/generator.toml`: seeds 31 to 46, 5 to 8 \
-             vertices, a quarter with one arc, smallest angle 25°, gaps of at least 0.6), \
-             under Neumann and mixed data, with a smooth manufactured pressure; five \
-             resolutions over a factor 4 in dr and three lattice offsets. Nobody chose these \
-             shapes, and other seeds give others: the rate below is the one to check on \
-             seeds of your own.\n\n",
+             vertices, nearly all concave) and sixteen random convex ones (seeds 51 to 66, \
+             4 to 6 vertices, for the treatments that decline concave corners), a quarter of \
+             each with one arc, smallest angle 25°, gaps of at least 0.6, under Neumann and \
+             mixed data, with a smooth manufactured pressure; five resolutions over a factor \
+             4 in dr and three lattice offsets. Nobody chose these shapes, and other seeds \
+             give others: the rate below is the one to check on seeds of your own.\n\n",
         );
         let (t, rows) = pass_table(
             "stops-generator",
@@ -439,12 +478,16 @@ mod tests {
             runs.push(run("A", "wedge-10-mixed", dr, 0.0, Status::Failed));
             runs.push(run("A", "reentrant-270-mixed", dr, 0.0, Status::Skipped));
         }
+        // Outside the capabilities at the coarse grid only.
+        runs.push(run("A", "channel-2-mixed", 0.1, 0.0, Status::Skipped));
+        runs.push(run("A", "channel-2-mixed", 0.05, 0.01, Status::Ok));
         let t = stop_table("t", "t", &runs);
         assert_eq!(t.height(), 1);
         assert_eq!(t.text_at("60°", 0), Some("2.00"));
         assert_eq!(t.text_at("10°", 0), Some("FAIL 2/4"));
         assert_eq!(t.text_at("270° re-entrant", 0), Some("skip"));
         assert_eq!(t.text_at("stops at", 0), Some("10° (FAIL 2/4)"));
+        assert_eq!(t.text_at("2 dr₀", 0), Some("outside 1/2, ok on the rest"));
         assert_eq!(
             parts("channel-4-neumann"),
             Some(("channel", "4", "neumann"))
@@ -454,7 +497,7 @@ mod tests {
     #[test]
     fn random_shapes_pass_on_order_and_count_only_shapes_inside_the_capabilities() {
         let mut runs = Vec::new();
-        for dr in [0.1, 0.05] {
+        for dr in [0.1, 0.05, 0.025] {
             runs.push(run("A", "shape-1-mixed", dr, 4.0 * dr * dr, Status::Ok));
             // First order: solved, but does not pass.
             runs.push(run("A", "shape-2-mixed", dr, 0.3 * dr, Status::Ok));
@@ -462,8 +505,22 @@ mod tests {
             runs.push(run("A", "shape-4-mixed", dr, 0.0, Status::Skipped));
             runs.push(run("B", "shape-1-mixed", dr, 0.0, Status::Skipped));
         }
+        // Outside at the coarsest of four grids, second order on the other three: inside;
+        // outside at two of four: too few grids to judge, so outside.
+        for (k, dr) in [0.2, 0.1, 0.05, 0.025].into_iter().enumerate() {
+            let status = if k == 0 { Status::Skipped } else { Status::Ok };
+            runs.push(run("C", "shape-5-mixed", dr, 2.0 * dr * dr, status));
+            let status = if k < 2 { Status::Skipped } else { Status::Ok };
+            runs.push(run("C", "shape-6-mixed", dr, 2.0 * dr * dr, status));
+        }
         let (t, rows) = pass_table("t", "t", &runs);
-        assert_eq!(t.height(), 2);
+        assert_eq!(t.height(), 3);
+        assert_eq!(t.text_at("passed", 2), Some("1/1"));
+        assert_eq!(t.number("outside", 2), Some(1.0));
+        assert_eq!(
+            t.text_at("lowest order (shape)", 2),
+            Some("2.00 (shape-5-mixed)")
+        );
         assert_eq!(t.text_at("passed", 0), Some("1/3"));
         assert_eq!(t.number("failed", 0), Some(1.0));
         assert_eq!(t.number("outside", 0), Some(1.0));

@@ -100,6 +100,7 @@ fn shape(node: &Node<'_, '_>) -> Result<ShapeSpec, ManifestError> {
             "min_angle",
             "min_gap",
             "arcs",
+            "convex",
         ])
         .map_err(|e| e.map_message(|m| format!("{m} (which apply depends on `kind`)")))?
         .require("kind", &format!("one of {kinds}"))?;
@@ -110,7 +111,15 @@ fn shape(node: &Node<'_, '_>) -> Result<ShapeSpec, ManifestError> {
         "polygon" => &["kind", "vertices"],
         "disc" => &["kind", "centre", "radius"],
         "sector" => &["kind", "centre", "radius", "theta0", "theta1"],
-        "random" => &["kind", "seed", "vertices", "min_angle", "min_gap", "arcs"],
+        "random" => &[
+            "kind",
+            "seed",
+            "vertices",
+            "min_angle",
+            "min_gap",
+            "arcs",
+            "convex",
+        ],
         other => {
             return Err(kind_node.error(format!("unknown shape `{other}`; valid kinds: {kinds}")));
         }
@@ -176,6 +185,10 @@ fn random_shape(t: &crate::document::TableNode<'_, '_>) -> Result<RandomShape, M
         Some(a) => a.as_integer(0, vertices as i64)? as usize,
         None => 0,
     };
+    let convex = match t.get("convex") {
+        Some(c) => c.as_bool()?,
+        None => false,
+    };
     let ranged = |key: &str, lo: f64, hi: f64, what: &str| -> Result<f64, ManifestError> {
         let node = t.require(key, what)?;
         let v = node.as_number()?;
@@ -206,6 +219,7 @@ fn random_shape(t: &crate::document::TableNode<'_, '_>) -> Result<RandomShape, M
             "a lower bound on the thinnest gap, units of the square [0, 2π]²",
         )?,
         arcs,
+        convex,
     })
 }
 

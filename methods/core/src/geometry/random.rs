@@ -11,6 +11,14 @@
 //! whose thinnest gap ([`Domain::smallest_gap`]) is below [`RandomShape::min_gap`], that
 //! leaves the square or that is not simple is thrown away, and the next is drawn from the
 //! same stream, up to [`MAX_ATTEMPTS`] times.
+//!
+//! A convex shape ([`RandomShape::convex`]) is built from its sharpest corner instead: a tip
+//! of exactly [`RandomShape::min_angle`] whose two rays end at random lengths, closed by a
+//! cap of the other vertices on a circular arc that bulges away from the tip (its vertices
+//! at random angles along the arc, pulled in by up to 4%); arcs replace only cap edges and
+//! bulge out, so the tip keeps its angle. The shape is rotated, scaled to a random size and
+//! centred in the square; a draw with a corner of 180° or more, or that breaks another
+//! constraint, is thrown away as above.
 
 use std::f64::consts::{PI, TAU};
 
@@ -42,16 +50,23 @@ pub struct RandomShape {
     /// A lower bound on the thinnest gap (the distance between two pieces that share no
     /// vertex), in `[0, π/2]` (units of the square of side 2π).
     pub min_gap: f64,
-    /// How many of the edges are circular arcs, `0..=vertices`. Default 0.
+    /// How many of the edges are circular arcs, `0..=vertices` (`0..=vertices − 2` for a
+    /// convex shape: the two edges of its tip stay straight). Default 0.
     #[serde(default)]
     pub arcs: usize,
+    /// Whether the shape is convex: every corner below 180° and every arc bulging out, for
+    /// the treatments that decline concave corners. Default false (left out of the
+    /// serialised form then, so that the shapes drawn before the option keep their keys).
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    pub convex: bool,
 }
 
 impl RandomShape {
     /// A compact description with every parameter, for tables.
     pub fn describe(&self) -> String {
+        let convex = if self.convex { "convex=true, " } else { "" };
         format!(
-            "random(seed={}, vertices={}, min_angle={}, min_gap={}, arcs={})",
+            "random(seed={}, vertices={}, min_angle={}, min_gap={}, {convex}arcs={})",
             self.seed, self.vertices, self.min_angle, self.min_gap, self.arcs
         )
     }
@@ -92,6 +107,14 @@ impl RandomShape {
                 self.vertices, self.arcs
             ));
         }
+        if self.convex && self.arcs > self.vertices - 2 {
+            return bad(format!(
+                "a convex shape keeps the two edges of its tip straight: arcs must lie in [0, \
+                 vertices − 2 = {}], got {}",
+                self.vertices - 2,
+                self.arcs
+            ));
+        }
         Ok(())
     }
 
@@ -101,7 +124,12 @@ impl RandomShape {
         self.validate()?;
         let mut rng = SplitMix64::new(self.seed);
         for _ in 0..MAX_ATTEMPTS {
-            if let Some(domain) = self.attempt(&mut rng) {
+            let drawn = if self.convex {
+                self.attempt_convex(&mut rng)
+            } else {
+                self.attempt(&mut rng)
+            };
+            if let Some(domain) = drawn {
                 return Ok(domain);
             }
         }
@@ -110,6 +138,79 @@ impl RandomShape {
              smaller min_gap, fewer arcs or another seed",
             self.describe()
         )))
+    }
+
+    /// One convex draw: the domain if it meets every constraint.
+    fn attempt_convex(&self, rng: &mut SplitMix64) -> Option<Domain> {
+        let n = self.vertices;
+        let alpha = self.min_angle.to_radians();
+        // The tip at the origin, its rays at -b1 and +b2 from the x axis (b1 + b2 = alpha).
+        let b1 = alpha * (0.3 + 0.4 * rng.next_f64());
+        let b2 = alpha - b1;
+        let p1 = Vec2::new(b1.cos(), -b1.sin()) * (0.7 + 0.3 * rng.next_f64());
+        let p2 = Vec2::new(b2.cos(), b2.sin()) * (0.7 + 0.3 * rng.next_f64());
+        // The cap from p1 to p2: a circular arc bulging away from the tip, of sagitta k
+        // times the half chord.
+        let chord = p2 - p1;
+        let half = 0.5 * chord.norm();
+        let out = Vec2::new(chord.y, -chord.x) / chord.norm();
+        let k = 0.3 + 0.7 * rng.next_f64();
+        let sagitta = k * half;
+        let rho = (half * half + sagitta * sagitta) / (2.0 * sagitta);
+        let c = (p1 + p2) * 0.5 + out * (sagitta - rho);
+        let a1 = (p1.y - c.y).atan2(p1.x - c.x);
+        let span = 2.0 * (half / rho).asin() * if sagitta > rho { -1.0 } else { 1.0 };
+        let span = if sagitta > rho { TAU + span } else { span };
+        let mut t: Vec<f64> = (0..n - 3).map(|_| 0.05 + 0.9 * rng.next_f64()).collect();
+        t.sort_by(f64::total_cmp);
+        let mut local = vec![Vec2::zeros(), p1];
+        for ti in t {
+            let phi = a1 + span * ti;
+            let pull = 1.0 - 0.04 * rng.next_f64();
+            local.push(c + Vec2::new(phi.cos(), phi.sin()) * (rho * pull));
+        }
+        local.push(p2);
+        // Rotated, scaled to a random size and centred in the square.
+        let (sin, cos) = (TAU * rng.next_f64()).sin_cos();
+        let turned: Vec<Vec2> = local
+            .iter()
+            .map(|p| Vec2::new(cos * p.x - sin * p.y, sin * p.x + cos * p.y))
+            .collect();
+        let (mut lo, mut hi) = (turned[0], turned[0]);
+        for p in &turned {
+            lo = lo.inf(p);
+            hi = hi.sup(p);
+        }
+        let size = (hi - lo).max();
+        let scale = SIDE * (0.7 + 0.28 * rng.next_f64()) / size;
+        let mid = (lo + hi) * 0.5;
+        let centre = Vec2::new(0.5 * SIDE, 0.5 * SIDE);
+        let points: Vec<Vec2> = turned.iter().map(|p| centre + (p - mid) * scale).collect();
+        // Arcs on cap edges only (edges 1 … n − 2), bulging out.
+        let mut sweeps = vec![0.0; n];
+        let mut cap: Vec<usize> = (1..n - 1).collect();
+        for i in (1..cap.len()).rev() {
+            cap.swap(i, (rng.next_u64() % (i as u64 + 1)) as usize);
+        }
+        for &edge in &cap[..self.arcs] {
+            sweeps[edge] = (10.0 + 50.0 * rng.next_f64()).to_radians();
+        }
+        let pieces = chain(&points, &sweeps);
+        if (angle_at(&pieces, 0) - alpha).abs() > 1e-9 {
+            return None;
+        }
+        let domain = Domain::new(pieces).ok()?;
+        let (lo, hi) = domain.bbox();
+        let inside = lo.x >= 0.0 && lo.y >= 0.0 && hi.x <= SIDE && hi.y <= SIDE;
+        let convex = domain
+            .vertices()
+            .iter()
+            .all(|v| v.interior_angle < PI - 1e-9);
+        let sharpest = domain.smallest_corner_angle()?;
+        let gap_ok = domain
+            .gap_within(self.min_gap)
+            .is_none_or(|g| g >= self.min_gap);
+        (inside && convex && sharpest >= alpha - 1e-9 && gap_ok).then_some(domain)
     }
 
     /// One draw: the domain if it meets every constraint.
@@ -234,6 +335,7 @@ mod tests {
             min_angle,
             min_gap,
             arcs,
+            convex: false,
         }
     }
 
@@ -271,6 +373,17 @@ mod tests {
         }
         let (lo, hi) = d.bbox();
         prop_assert!(lo.x >= 0.0 && lo.y >= 0.0 && hi.x <= SIDE && hi.y <= SIDE);
+        if spec.convex {
+            for v in d.vertices() {
+                prop_assert!(v.interior_angle < PI, "{}: {v:?}", spec.describe());
+            }
+            for p in d.pieces() {
+                if let Piece::Arc(a) = p {
+                    // A counter-clockwise arc of the counter-clockwise chain bulges out.
+                    prop_assert!(a.sweep > 0.0, "{}: {a:?}", spec.describe());
+                }
+            }
+        }
         Ok(())
     }
 
@@ -296,6 +409,17 @@ mod tests {
             arcs in 0usize..4,
         ) {
             check(&shape(seed, vertices, min_angle, 0.2, arcs))?;
+        }
+
+        #[test]
+        fn convex_shapes_meet_their_constraints(
+            seed in any::<u64>(),
+            vertices in 4usize..10,
+            min_angle in 10.0..80.0f64,
+            arcs in 0usize..3,
+        ) {
+            let spec = RandomShape { convex: true, ..shape(seed, vertices, min_angle, 0.2, arcs) };
+            check(&RandomShape { arcs: arcs.min(vertices - 2), ..spec })?;
         }
     }
 
