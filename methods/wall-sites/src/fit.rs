@@ -58,10 +58,18 @@ pub trait Basis {
     fn weight(&self, e0: &Vector3<f64>, w: f64, row: &Self::Row) -> f64;
 }
 
+/// How far the weights of a linear fit may sum from 1 before the fit counts as degenerate:
+/// the assembly's test that a row annihilates constants (`1e-10` of its magnitude), which a
+/// ghost's weights pass on to every row that reads the ghost.
+pub const REPRODUCTION_TOL: f64 = 1e-10;
+
 /// The weights of the value at `x` from the points of `cells` within `radius` by `basis`:
-/// `c_f` from the system `A = Σ_f moment_f`, or the Shepard weights `W_f / Σ W` when `A`'s
-/// reciprocal condition number is below `min_rcond` ([`first_inverse_row`]). `None` when no
-/// point lies inside the kernel.
+/// `c_f` from the system `A = Σ_f moment_f`, or the Shepard weights `W_f / Σ W` when the fit
+/// is degenerate: fewer than three points in the kernel (a linear fit in the plane needs
+/// three), `A`'s reciprocal condition number below `min_rcond` ([`first_inverse_row`]), or
+/// weights that do not reproduce constants, `|Σ c_f − 1| > REPRODUCTION_TOL` (the closed-form
+/// inverse of a nearly singular 3 × 3 matrix can look well conditioned: its cofactors and
+/// its determinant are both round-off). `None` when no point lies inside the kernel.
 pub fn interpolate<B: Basis>(
     basis: &B,
     cells: &CellList,
@@ -87,13 +95,21 @@ pub fn interpolate<B: Basis>(
     if sum <= 0.0 {
         return None;
     }
+    let shepard = || Some(Weights::shepard(rows.iter().map(|r| (r.0, r.1)), sum));
+    if rows.len() < 3 {
+        return shepard();
+    }
     let Some(e0) = first_inverse_row(&a, min_rcond) else {
-        return Some(Weights::shepard(rows.iter().map(|r| (r.0, r.1)), sum));
+        return shepard();
     };
-    let terms = rows
+    let terms: Vec<(usize, f64)> = rows
         .iter()
         .map(|(f, w, row)| (*f, basis.weight(&e0, *w, row)))
         .collect();
+    let total: f64 = terms.iter().map(|t| t.1).sum();
+    if (total - 1.0).abs().is_nan() || (total - 1.0).abs() > REPRODUCTION_TOL {
+        return shepard();
+    }
     Some(Weights {
         terms,
         shepard: false,

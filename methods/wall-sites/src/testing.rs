@@ -95,6 +95,23 @@ pub fn assert_collinear_falls_back(basis: &impl Basis, min_rcond: f64) {
     );
 }
 
+/// One or two points in the kernel cannot carry a linear fit: whatever the closed-form
+/// inverse of the (singular) system returns, `basis` falls back to the Shepard weights,
+/// which sum to 1.
+pub fn assert_too_few_neighbours_fall_back(basis: &impl Basis) {
+    for pts in [
+        vec![Vec2::new(0.13, 0.07)],
+        vec![Vec2::new(0.13, 0.07), Vec2::new(-0.21, 0.17)],
+    ] {
+        let cells = CellList::new(&pts, 0.5);
+        let mut near = Vec::new();
+        let w = interpolate(basis, &cells, Vec2::zeros(), 0.5, 0.0, &mut near).unwrap();
+        assert!(w.shepard, "{} points", pts.len());
+        let total: f64 = w.terms.iter().map(|t| t.1).sum();
+        assert!((total - 1.0).abs() < 1e-14, "{} points: {total}", pts.len());
+    }
+}
+
 /// A linear field: what an interpolation exact for linear fields, with the Neumann relation
 /// `p_g + (x_b − x_g) · g` and the Dirichlet relation `2 p̄ − p_g`, reproduces at every site.
 pub fn linear() -> Arc<Quadratic> {
@@ -192,6 +209,11 @@ macro_rules! basis_tests {
         #[test]
         fn collinear_neighbours_fall_back_to_shepard() {
             $crate::testing::assert_collinear_falls_back(&$basis, $min_rcond);
+        }
+
+        #[test]
+        fn one_or_two_neighbours_fall_back_to_shepard() {
+            $crate::testing::assert_too_few_neighbours_fall_back(&$basis);
         }
     };
 }
