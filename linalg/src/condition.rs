@@ -30,20 +30,20 @@ pub(crate) enum Factors {
 }
 
 /// Solves with the whole matrix `M` (bordered included) or its transpose, from [`Factors`].
-pub(crate) struct Inverse {
-    factors: Factors,
+pub(crate) struct Inverse<'a> {
+    factors: &'a Factors,
     /// Size of `M`.
     n: usize,
     /// For the deflated LU: `B⁻ᵀe_r` and `B⁻ᵀ1`.
     transposed: [Vec<f64>; 2],
 }
 
-impl Inverse {
+impl<'a> Inverse<'a> {
     /// The inverse of `system`'s matrix through the factors of its solve.
-    pub(crate) fn new(system: &LinearSystem, factors: Factors) -> Self {
+    pub(crate) fn new(system: &LinearSystem, factors: &'a Factors) -> Self {
         let n = system.dim();
         let mut transposed: [Vec<f64>; 2] = Default::default();
-        if let Factors::Deflated { lu, r, .. } = &factors {
+        if let Factors::Deflated { lu, r, .. } = factors {
             let m = n - 1;
             let unit: Vec<f64> = (0..m).map(|i| f64::from(u8::from(i == *r))).collect();
             let ones = vec![1.0; m];
@@ -69,7 +69,7 @@ impl Inverse {
     /// for the bordered matrix through [`undeflate`], with `Mᵀ = [Aᵀ 1; 1ᵀ 0]` undeflated by
     /// the columns of `Bᵀ`.
     fn apply_many(&self, bs: &[Vec<f64>], transpose: bool) -> Vec<Vec<f64>> {
-        match &self.factors {
+        match self.factors {
             Factors::Plain(lu) => {
                 let cols: Vec<&[f64]> = bs.iter().map(Vec::as_slice).collect();
                 lu.solve_columns(&cols, transpose)

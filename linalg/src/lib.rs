@@ -10,6 +10,8 @@
 //!   `O(nnz)` per iteration and per V-cycle, `O(nnz)` to set the AMG hierarchy up;
 //! - a pure-Neumann system (`A·1 = 0`) is solved bordered, with the multiplier that measures
 //!   its incompatibility;
+//! - a [`Factorisation`] keeps the LU of one matrix for new right-hand sides (a projection
+//!   method solves the same pressure matrix every step): two triangular solves each;
 //! - after an LU solve, the 1-norm condition estimate `‖M‖₁ ‖M⁻¹‖₁` (Hager–Higham), a few
 //!   triangular solves with the factors at hand.
 //!
@@ -21,7 +23,7 @@
 #![deny(missing_docs)]
 
 pub use krylov::{IterativeParams, KrylovMethod, Preconditioner, Solver};
-pub use linsolve::{LinearSystem, SolveReport, SolveTimings};
+pub use linsolve::{Factorisation, LinearSystem, SolveReport, SolveTimings};
 
 mod amg;
 mod condition;

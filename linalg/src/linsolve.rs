@@ -104,6 +104,39 @@ impl LinearSystem {
         &self,
         solver: &Solver,
     ) -> Result<(Vec<f64>, SolveReport, SolveTimings), SolveError> {
+        self.solve_keeping(solver)
+            .map(|(x, report, timings, _)| (x, report, timings))
+    }
+
+    /// Factorises the matrix by sparse LU once, for any number of right-hand sides: the
+    /// returned [`Factorisation`] solves `A x = f` for a new `f` (the matrix unchanged) with
+    /// two triangular solves and no new factorisation. Also returns the solution for the
+    /// system's own right-hand side, its report and timings, exactly as
+    /// [`LinearSystem::solve_with`] with [`Solver::Lu`] computes them (the same code).
+    ///
+    /// A pure-Neumann (bordered) system keeps the deflation row that solved its own
+    /// right-hand side: a new one only needs `B⁻¹f`, since `B⁻¹e_r` and `B⁻¹1` are stored.
+    ///
+    /// Cost: that of [`LinearSystem::solve`]; then each [`Factorisation::solve`] costs one
+    /// forward and one backward triangular solve, O(nnz(L) + nnz(U)).
+    pub fn factorise(
+        &self,
+    ) -> Result<(Factorisation, Vec<f64>, SolveReport, SolveTimings), SolveError> {
+        let (x, report, timings, factors) = self.solve_keeping(&Solver::Lu)?;
+        let factors = factors.ok_or_else(|| SolveError("LU kept no factors".into()))?;
+        let factorisation = Factorisation {
+            dim: self.dim(),
+            bordered: self.bordered,
+            factors,
+        };
+        Ok((factorisation, x, report, timings))
+    }
+
+    /// [`LinearSystem::solve_with`], keeping the LU factors (`None` after an iterative solve).
+    fn solve_keeping(
+        &self,
+        solver: &Solver,
+    ) -> Result<(Vec<f64>, SolveReport, SolveTimings, Option<Factors>), SolveError> {
         let n = self.dim();
         if n == 0 || (self.bordered && n == 1) {
             return Err(SolveError("the system has no unknowns".into()));
@@ -161,7 +194,9 @@ impl LinearSystem {
         } else {
             (n, None)
         };
-        let cond_est = factors.map(|f| self.norm1() * Inverse::new(self, f).norm1_estimate());
+        let cond_est = factors
+            .as_ref()
+            .map(|f| self.norm1() * Inverse::new(self, f).norm1_estimate());
         let mut sol = sol;
         sol.truncate(unknowns);
         timings.solve += start.elapsed();
@@ -178,6 +213,7 @@ impl LinearSystem {
                 symmetric: self.is_symmetric(),
             },
             timings,
+            factors,
         ))
     }
 
@@ -411,6 +447,81 @@ impl LinearSystem {
     }
 }
 
+/// The LU factors of one system's matrix, reusable for new right-hand sides
+/// ([`LinearSystem::factorise`]): a projection method's pressure matrix is factorised once per
+/// geometry and solved every step.
+pub struct Factorisation {
+    /// Size of the matrix (the border included).
+    dim: usize,
+    /// Whether the last row and column are the pure-Neumann border.
+    bordered: bool,
+    factors: Factors,
+}
+
+impl std::fmt::Debug for Factorisation {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Factorisation")
+            .field("dim", &self.dim)
+            .field("bordered", &self.bordered)
+            .finish_non_exhaustive()
+    }
+}
+
+impl Factorisation {
+    /// Size of the matrix it factors (the border included): the length a right-hand side
+    /// must have.
+    pub fn dim(&self) -> usize {
+        self.dim
+    }
+
+    /// Solves the factorised matrix for the right-hand side `rhs` (of length
+    /// [`Factorisation::dim`], the border's entry last for a bordered system): the unknowns
+    /// (border excluded) and, for a bordered system, the multiplier μ.
+    ///
+    /// Cost: one forward and one backward triangular solve with the stored factors.
+    pub fn solve(&self, rhs: &[f64]) -> Result<(Vec<f64>, Option<f64>), SolveError> {
+        if rhs.len() != self.dim {
+            return Err(SolveError(format!(
+                "the right-hand side has {} entries; the factorised matrix has {} rows",
+                rhs.len(),
+                self.dim
+            )));
+        }
+        if rhs.iter().any(|v| !v.is_finite()) {
+            return Err(SolveError("the right-hand side is not finite".into()));
+        }
+        let mut x = match &self.factors {
+            Factors::Plain(lu) => lu.solve_columns(&[rhs], false).remove(0),
+            Factors::Deflated {
+                lu,
+                r,
+                alpha,
+                forward: [zr, z1],
+            } => {
+                let m = self.dim - 1;
+                let zf = lu.solve_columns(&[&rhs[..m]], false).remove(0);
+                undeflate(&zf, zr, z1, *r, *alpha, rhs[m]).ok_or_else(|| {
+                    SolveError(
+                        "the pure-Neumann system is singular: its null space is not the \
+                         constants"
+                            .into(),
+                    )
+                })?
+            }
+        };
+        if x.iter().any(|v| !v.is_finite()) {
+            return Err(SolveError(
+                "the factorised solve produced non-finite values".into(),
+            ));
+        }
+        let multiplier = self.bordered.then(|| x[self.dim - 1]);
+        if self.bordered {
+            x.truncate(self.dim - 1);
+        }
+        Ok((x, multiplier))
+    }
+}
+
 /// The bordered solution `[p; μ]` of `[A 1; 1ᵀ 0] [p; μ] = [f; g]` (or of its transpose)
 /// from three solves with `B = A + α e_r e_rᵀ` (or `Bᵀ`): `z_f = B⁻¹f`, `z_r = B⁻¹e_r`,
 /// `z_1 = B⁻¹1`. From `p = z_f + α p_r z_r − μ z_1`, row `r` and `1ᵀp = g` give the 2×2
@@ -468,6 +579,55 @@ mod tests {
             rhs: vec![1.0; n],
             bordered: false,
         }
+    }
+
+    /// A factorisation solves new right-hand sides as a fresh solve does, to round-off of
+    /// the solution's size, and gives the system's own solution bit for bit.
+    #[test]
+    fn a_factorisation_solves_new_right_hand_sides() {
+        let close = |a: &[f64], b: &[f64]| {
+            let scale = b.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+            a.len() == b.len() && a.iter().zip(b).all(|(x, y)| (x - y).abs() <= 1e-12 * scale)
+        };
+        // Plain: the Dirichlet 1D Laplacian.
+        let plain = laplace_1d(40);
+        let (f, x, report, _) = plain.factorise().unwrap();
+        let (fresh, fresh_report) = plain.solve().unwrap();
+        assert_eq!(x, fresh);
+        assert_eq!(report, fresh_report);
+        assert_eq!(f.dim(), 40);
+        let rhs: Vec<f64> = (0..40).map(|i| (0.3 * i as f64).sin()).collect();
+        let (y, mu) = f.solve(&rhs).unwrap();
+        let other = LinearSystem {
+            rhs: rhs.clone(),
+            ..plain.clone()
+        };
+        assert!(close(&y, &other.solve().unwrap().0));
+        assert_eq!(mu, None);
+        // Bordered: the pure-Neumann 1D Laplacian, a compatible and an incompatible source.
+        let neumann = neumann_1d(30, |i| (0.2 * i as f64).cos());
+        let (f, _, _, _) = neumann.factorise().unwrap();
+        for shift in [0.0, 0.25] {
+            let mut rhs: Vec<f64> = (0..30).map(|i| (0.5 * i as f64).sin() + shift).collect();
+            rhs.push(0.0);
+            let (y, mu) = f.solve(&rhs).unwrap();
+            let other = LinearSystem {
+                rhs: rhs.clone(),
+                ..neumann.clone()
+            };
+            let (z, rep) = other.solve().unwrap();
+            assert!(close(&y, &z), "shift {shift}");
+            let (mu, want) = (mu.unwrap(), rep.multiplier.unwrap());
+            assert!(
+                (mu - want).abs() <= 1e-12 * want.abs().max(1.0),
+                "{mu} vs {want}"
+            );
+        }
+        // Wrong length and non-finite data are errors, not panics.
+        assert!(f.solve(&[1.0; 3]).is_err());
+        let mut bad = vec![0.0; 31];
+        bad[2] = f64::NAN;
+        assert!(f.solve(&bad).is_err());
     }
 
     #[test]
@@ -576,7 +736,7 @@ mod tests {
         s.rows[2][0].1 -= 0.5;
         s.rows[2][1].1 += 0.5;
         let (_, factors) = s.solve_bordered(&mut SolveTimings::default()).unwrap();
-        let inv = Inverse::new(&s, factors);
+        let inv = Inverse::new(&s, &factors);
         let b: Vec<f64> = (0..s.dim()).map(|i| (i as f64 * 0.7).cos()).collect();
         for transpose in [false, true] {
             let x = inv.apply(&b, transpose);

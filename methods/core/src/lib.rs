@@ -21,8 +21,8 @@
 
 pub use assembly::{Assembled, assemble, merge_terms};
 pub use bcbench_linalg::{
-    IterativeParams, KrylovMethod, LinearSystem, Preconditioner, SolveError, SolveReport,
-    SolveTimings, Solver,
+    Factorisation, IterativeParams, KrylovMethod, LinearSystem, Preconditioner, SolveError,
+    SolveReport, SolveTimings, Solver,
 };
 pub use error::{Error, EvaluationError, GeometryError, SolutionError, StencilError};
 pub use evaluation::{Evaluation, evaluate, evaluate_checked};
