@@ -78,40 +78,16 @@ fn point(node: &Node<'_, '_>) -> Result<[f64; 2], ManifestError> {
     Ok([items[0].as_number()?, items[1].as_number()?])
 }
 
-fn shape(node: &Node<'_, '_>) -> Result<ShapeSpec, ManifestError> {
-    let kinds = list(&ShapeSpec::KINDS);
-    let kind_node = node
-        .as_table(&[
-            "kind",
-            "x0",
-            "y0",
-            "x1",
-            "y1",
-            "a",
-            "b",
-            "c",
-            "vertices",
-            "centre",
-            "radius",
-            "theta0",
-            "theta1",
-            "seed",
-            "vertices",
-            "min_angle",
-            "min_gap",
-            "arcs",
-            "convex",
-        ])
-        .map_err(|e| e.map_message(|m| format!("{m} (which apply depends on `kind`)")))?
-        .require("kind", &format!("one of {kinds}"))?;
-    let kind = kind_node.as_str("a string")?;
-    let keys: &[&str] = match kind {
-        "rectangle" => &["kind", "x0", "y0", "x1", "y1"],
-        "triangle" => &["kind", "a", "b", "c"],
-        "polygon" => &["kind", "vertices"],
-        "disc" => &["kind", "centre", "radius"],
-        "sector" => &["kind", "centre", "radius", "theta0", "theta1"],
-        "random" => &[
+/// The keys of each shape kind, `kind` first.
+const SHAPE_KEYS: [(&str, &[&str]); 6] = [
+    ("rectangle", &["kind", "x0", "y0", "x1", "y1"]),
+    ("triangle", &["kind", "a", "b", "c"]),
+    ("polygon", &["kind", "vertices"]),
+    ("disc", &["kind", "centre", "radius"]),
+    ("sector", &["kind", "centre", "radius", "theta0", "theta1"]),
+    (
+        "random",
+        &[
             "kind",
             "seed",
             "vertices",
@@ -120,9 +96,25 @@ fn shape(node: &Node<'_, '_>) -> Result<ShapeSpec, ManifestError> {
             "arcs",
             "convex",
         ],
-        other => {
-            return Err(kind_node.error(format!("unknown shape `{other}`; valid kinds: {kinds}")));
+    ),
+];
+
+fn shape(node: &Node<'_, '_>) -> Result<ShapeSpec, ManifestError> {
+    let kinds = list(&ShapeSpec::KINDS);
+    // Every key of any kind, each once, in the order of the table.
+    let mut any: Vec<&str> = Vec::new();
+    for key in SHAPE_KEYS.iter().flat_map(|k| k.1.iter()) {
+        if !any.contains(key) {
+            any.push(key);
         }
+    }
+    let kind_node = node
+        .as_table(&any)
+        .map_err(|e| e.map_message(|m| format!("{m} (which apply depends on `kind`)")))?
+        .require("kind", &format!("one of {kinds}"))?;
+    let kind = kind_node.as_str("a string")?;
+    let Some(&(_, keys)) = SHAPE_KEYS.iter().find(|k| k.0 == kind) else {
+        return Err(kind_node.error(format!("unknown shape `{kind}`; valid kinds: {kinds}")));
     };
     let t = node.as_table(keys)?;
     let num = |k: &str| t.require(k, "a number")?.as_number();

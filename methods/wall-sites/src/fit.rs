@@ -106,8 +106,8 @@ pub fn interpolate<B: Basis>(
         .iter()
         .map(|(f, w, row)| (*f, basis.weight(&e0, *w, row)))
         .collect();
-    let total: f64 = terms.iter().map(|t| t.1).sum();
-    if (total - 1.0).abs().is_nan() || (total - 1.0).abs() > REPRODUCTION_TOL {
+    let miss = (terms.iter().map(|t| t.1).sum::<f64>() - 1.0).abs();
+    if miss.is_nan() || miss > REPRODUCTION_TOL {
         return shepard();
     }
     Some(Weights {

@@ -199,13 +199,21 @@ impl RandomShape {
         if (angle_at(&pieces, 0) - alpha).abs() > 1e-9 {
             return None;
         }
+        self.accept(pieces, alpha)
+    }
+
+    /// The domain of `pieces` if it is simple, inside the square, no corner sharper than
+    /// `alpha`, no gap below [`RandomShape::min_gap`] and, for a convex shape, no corner of
+    /// 180° or more.
+    fn accept(&self, pieces: Vec<Piece>, alpha: f64) -> Option<Domain> {
         let domain = Domain::new(pieces).ok()?;
         let (lo, hi) = domain.bbox();
         let inside = lo.x >= 0.0 && lo.y >= 0.0 && hi.x <= SIDE && hi.y <= SIDE;
-        let convex = domain
-            .vertices()
-            .iter()
-            .all(|v| v.interior_angle < PI - 1e-9);
+        let convex = !self.convex
+            || domain
+                .vertices()
+                .iter()
+                .all(|v| v.interior_angle < PI - 1e-9);
         let sharpest = domain.smallest_corner_angle()?;
         let gap_ok = domain
             .gap_within(self.min_gap)
@@ -278,14 +286,7 @@ impl RandomShape {
         if (angle_at(&pieces, tip) - alpha).abs() > 1e-9 {
             return None;
         }
-        let domain = Domain::new(pieces).ok()?;
-        let (lo, hi) = domain.bbox();
-        let inside = lo.x >= 0.0 && lo.y >= 0.0 && hi.x <= SIDE && hi.y <= SIDE;
-        let sharpest = domain.smallest_corner_angle()?;
-        let gap_ok = domain
-            .gap_within(self.min_gap)
-            .is_none_or(|g| g >= self.min_gap);
-        (inside && sharpest >= alpha - 1e-9 && gap_ok).then_some(domain)
+        self.accept(pieces, alpha)
     }
 }
 
